@@ -1,0 +1,7 @@
+add_library(flock_config STATIC src/config.cpp)
+add_library(flock::config ALIAS flock_config)
+target_include_directories(flock_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(flock_config PUBLIC flock::core flock::sim_models)
+target_compile_definitions(flock_config PRIVATE
+  FLOCK_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/config/presets")
+set_target_properties(flock_config PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,76 @@
+#pragma once
+// Config files and presets. A config file is INI-like text:
+//   # comment
+//   [section]
+//   key = value
+// Keys are addressed as "section.key". Parsing is strict: a malformed line, a duplicate key,
+// an unknown key or a bad value is an error that names the file, line, key and value.
+// A preset (config/presets/NAME.conf) fills every parameter struct of the system; values not
+// given keep the struct defaults (the paper's simulation column).
+
+#include "flock/core/leader_path.hpp"
+#include "flock/core/mrf_params.hpp"
+#include "flock/core/vasarhelyi.hpp"
+#include "flock/sim/vehicle_model.hpp"
+
+#include <expected>
+#include <map>
+#include <string>
+#include <string_view>
+
+namespace flock::config {
+
+struct ConfigError {
+  std::string message;  ///< complete, user-facing: names the file/line/key/value at fault
+};
+
+struct ConfigEntry {
+  std::string value;
+  int line = 0;
+};
+using ConfigTable = std::map<std::string, ConfigEntry, std::less<>>;
+
+/// Parse config text. `origin` (a file name) prefixes error messages.
+std::expected<ConfigTable, ConfigError> parse_config_text(std::string_view text,
+                                                          std::string_view origin = "<text>");
+std::expected<ConfigTable, ConfigError> read_config_file(const std::string& path);
+
+/// Failsafe timing used by the agent's mode machine (architecture.md "Failsafes").
+struct FailsafeParams {
+  double pose_timeout_s = 0.1;       ///< no own pose for this long: hover (zero velocity)
+  double land_after_s = 0.5;         ///< still no pose this long after the hover began: land
+  double leader_timeout_s = 0.3;     ///< no leader state this long: hold
+  double neighbour_timeout_s = 0.15; ///< a neighbour's state older than this is dropped
+  double command_timeout_s = 0.25;   ///< sim/bridge: no velocity command this long: hover
+};
+
+struct ScenarioParams {
+  std::string name = "paper-sim";
+  int vehicles = 7;                    ///< including the leader (id 1)
+  double duration_s = 120.0;
+  double init_box_m = 3.0;             ///< followers start uniformly in a square this wide
+  double init_min_spacing_m = 1.0;     ///< minimum start distance between any two vehicles
+  double altitude_m = 1.0;             ///< 2-D runs fly at this fixed height
+  core::PathParams path;
+};
+
+struct Preset {
+  std::string name;
+  std::string controller = "mrf";      ///< default controller: mrf | vasarhelyi
+  core::MrfParams mrf;
+  core::VasarhelyiParams vasarhelyi;
+  sim::VehicleModelParams vehicle;
+  ScenarioParams scenario;
+  FailsafeParams failsafe;
+};
+
+/// Directory holding the shipped presets: $FLOCK_PRESET_DIR, else the source tree's config/presets.
+std::string preset_dir();
+
+/// `name_or_path`: a preset name (paper-literal, paper-tuned, experiment, …) or a path to a .conf.
+/// Unknown names list the available presets in the error.
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path);
+std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
+                                                     std::string_view origin);
+
+}  // namespace flock::config

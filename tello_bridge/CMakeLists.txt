@@ -1,0 +1,1 @@
+# owned by its area; filled in as it lands
