@@ -5,3 +5,10 @@ target_link_libraries(flock_config PUBLIC flock::core flock::sim_models)
 target_compile_definitions(flock_config PRIVATE
   FLOCK_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/config/presets")
 set_target_properties(flock_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(flock_runlog STATIC src/run_recorder.cpp)
+add_library(flock::runlog ALIAS flock_runlog)
+target_include_directories(flock_runlog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(flock_runlog PUBLIC flock::core)
+target_compile_definitions(flock_runlog PRIVATE
+  FLOCK_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts")

@@ -1,0 +1,76 @@
+#pragma once
+// Records a flight (simulated in-process, or observed over DDS by a monitor) and writes the run
+// folder: timeseries.csv, summary.json and, on request, the paper-style plots (scripts/plot_run.py,
+// matplotlib from Debian's python3-matplotlib). The same writer serves flock-experiment and
+// flock-swarm, so both produce the same files with the same keys.
+//
+// timeseries.csv has one row per (step, vehicle): t_s, id, role, mode, px, py, pz, vx, vy, vz,
+// ux, uy, uz, and the step's metrics (order, d_min_m, d_avg_m, d_max_m, unsafe) repeated on
+// each row of the step, plus the neighbour ids joined by '|'.
+
+#include "flock/core/metrics.hpp"
+#include "flock/core/types.hpp"
+
+#include <expected>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flock::common {
+
+struct RecordedVehicle {
+  core::VehicleState state;  ///< last_input_mps2 holds the input applied this step
+  std::string mode = "FLOCKING";
+  std::vector<int> neighbour_ids;
+};
+
+struct RunInfo {
+  std::string controller;
+  std::string preset;
+  std::string scenario;
+  unsigned seed = 0;
+  double dt_s = 0.05;
+  double desired_distance_m = 0.0;
+  double collision_radius_m = 0.12;
+};
+
+/// Summary keys of issue "Flocking core" plus optional extras (DDS runs add deadline_misses, …).
+struct RunSummary {
+  RunInfo info;
+  int vehicles = 0;
+  double duration_s = 0.0;
+  std::optional<double> formation_time_s;
+  double order_mean = 0, order_min = 0, d_avg_mean_m = 0, d_max_mean_m = 0, distance_error_m = 0;
+  double d_min_m = 0;
+  long unsafe_steps = 0;
+  double effort_mean_mps2 = 0, effort_std_mps2 = 0, path_length_mean_m = 0;
+  double step_time_us_median = 0;
+  std::map<std::string, double> extras;  ///< written as extra numeric keys
+};
+
+class RunRecorder {
+ public:
+  explicit RunRecorder(RunInfo info);
+  /// One sample instant. Vehicles may come in any order; the leader has role kLeader.
+  void record(double t_s, const std::vector<RecordedVehicle>& vehicles);
+  void add_step_time_us(double us) { step_times_us_.push_back(us); }
+  RunSummary summarize() const;
+  /// Creates `dir`, writes timeseries.csv and summary.json; with `plot`, runs the plot script.
+  std::expected<RunSummary, std::string> write(const std::string& dir, bool plot,
+                                               const std::map<std::string, double>& extras = {}) const;
+  std::size_t steps() const { return times_s_.size(); }
+  const core::InstantMetrics& last_metrics() const { return metrics_.back(); }
+
+ private:
+  RunInfo info_;
+  std::vector<double> times_s_;
+  std::vector<std::vector<RecordedVehicle>> frames_;
+  std::vector<core::InstantMetrics> metrics_;
+  std::vector<double> step_times_us_;
+};
+
+/// Serialises a summary as JSON with a fixed key order and fixed precision (byte-stable).
+std::string summary_to_json(const RunSummary& s);
+
+}  // namespace flock::common
