@@ -70,6 +70,13 @@ std::string preset_dir();
 /// `name_or_path`: a preset name (paper-literal, paper-tuned, experiment, …) or a path to a .conf.
 /// Unknown names list the available presets in the error.
 std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path);
+/// The preset, then the scenario file config/scenarios/SCENARIO.conf (or a path) on top of it; a
+/// scenario file may only set scenario.* and path.* keys. Empty `scenario`: the preset's own.
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario);
+
+/// Directory holding the shipped scenarios: $FLOCK_SCENARIO_DIR, else config/scenarios.
+std::string scenario_dir();
+
 std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
                                                      std::string_view origin);
 

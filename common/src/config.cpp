@@ -1,0 +1,318 @@
+#include "flock/common/config.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+
+namespace flock::config {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool valid_name(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  return true;
+}
+
+std::unexpected<ConfigError> fail(std::string_view origin, int line, const std::string& what) {
+  std::ostringstream m;
+  m << origin << ":" << line << ": " << what;
+  return std::unexpected(ConfigError{m.str()});
+}
+
+std::expected<double, std::string> to_double(const std::string& v) {
+  if (v == "inf" || v == "+inf") return std::numeric_limits<double>::infinity();
+  double out = 0;
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (ec != std::errc{} || ptr != v.data() + v.size() || !std::isfinite(out))
+    return std::unexpected("'" + v + "' is not a finite number");
+  return out;
+}
+
+std::expected<int, std::string> to_int(const std::string& v) {
+  int out = 0;
+  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (ec != std::errc{} || ptr != v.data() + v.size()) return std::unexpected("'" + v + "' is not an integer");
+  return out;
+}
+
+using Setter = std::function<std::expected<void, std::string>(const std::string&)>;
+
+Setter real(double& field) {
+  return [&field](const std::string& v) -> std::expected<void, std::string> {
+    auto d = to_double(v);
+    if (!d) return std::unexpected(d.error());
+    field = *d;
+    return {};
+  };
+}
+Setter degrees(double& field_rad) {
+  return [&field_rad](const std::string& v) -> std::expected<void, std::string> {
+    auto d = to_double(v);
+    if (!d) return std::unexpected(d.error());
+    field_rad = *d * std::numbers::pi / 180.0;
+    return {};
+  };
+}
+Setter integer(int& field) {
+  return [&field](const std::string& v) -> std::expected<void, std::string> {
+    auto d = to_int(v);
+    if (!d) return std::unexpected(d.error());
+    field = *d;
+    return {};
+  };
+}
+Setter text(std::string& field) {
+  return [&field](const std::string& v) -> std::expected<void, std::string> {
+    field = v;
+    return {};
+  };
+}
+
+std::expected<std::string, std::string> slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::unexpected("cannot read '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::expected<ConfigTable, ConfigError> parse_config_text(std::string_view text, std::string_view origin) {
+  ConfigTable table;
+  std::string section;
+  int line_no = 0;
+  while (!text.empty()) {
+    const auto eol = text.find('\n');
+    std::string_view line = text.substr(0, eol);
+    text = eol == std::string_view::npos ? std::string_view{} : text.substr(eol + 1);
+    ++line_no;
+    if (line.find('\0') != std::string_view::npos) return fail(origin, line_no, "NUL byte in config text");
+    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      if (line.back() != ']') return fail(origin, line_no, "section header '" + std::string(line) + "' lacks ']'");
+      const auto name = trim(line.substr(1, line.size() - 2));
+      if (!valid_name(name)) return fail(origin, line_no, "bad section name '" + std::string(name) + "'");
+      section = name;
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (eq == std::string_view::npos)
+      return fail(origin, line_no, "expected 'key = value', got '" + std::string(line) + "'");
+    const auto key = trim(line.substr(0, eq));
+    auto value = trim(line.substr(eq + 1));
+    if (!valid_name(key)) return fail(origin, line_no, "bad key name '" + std::string(key) + "'");
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+    if (value.empty()) return fail(origin, line_no, "key '" + std::string(key) + "' has no value");
+    const std::string full = section.empty() ? std::string(key) : section + "." + std::string(key);
+    if (table.contains(full)) return fail(origin, line_no, "duplicate key '" + full + "'");
+    table.emplace(full, ConfigEntry{std::string(value), line_no});
+  }
+  return table;
+}
+
+std::expected<ConfigTable, ConfigError> read_config_file(const std::string& path) {
+  auto content = slurp(path);
+  if (!content) return std::unexpected(ConfigError{"config file: " + content.error()});
+  return parse_config_text(*content, path);
+}
+
+std::string preset_dir() {
+  if (const char* env = std::getenv("FLOCK_PRESET_DIR"); env && *env) return env;
+#ifdef FLOCK_SOURCE_PRESET_DIR
+  return FLOCK_SOURCE_PRESET_DIR;
+#else
+  return "config/presets";
+#endif
+}
+
+std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
+                                                     std::string_view origin) {
+  Preset p;
+  p.name = std::move(name);
+  std::string waypoints_file;
+  auto& m = p.mrf;
+  auto& v = p.vasarhelyi;
+  auto& veh = p.vehicle;
+  auto& sc = p.scenario;
+  auto& pa = sc.path;
+  auto& fs = p.failsafe;
+  const std::map<std::string, Setter, std::less<>> keys = {
+      {"preset.controller", text(p.controller)},
+      {"mrf.dimension", integer(m.dimension)},
+      {"mrf.k_neighbours", integer(m.k_neighbours)},
+      {"mrf.sensing_radius_m", real(m.sensing_radius_m)},
+      {"mrf.attraction_gain", real(m.attraction_gain)},
+      {"mrf.repulsion_gain", real(m.repulsion_gain)},
+      {"mrf.attraction_range_m", real(m.attraction_range_m)},
+      {"mrf.repulsion_range_m", real(m.repulsion_range_m)},
+      {"mrf.direction_count", integer(m.direction_count)},
+      {"mrf.elevation_count", integer(m.elevation_count)},
+      {"mrf.input_step_mps2", real(m.input_step_mps2)},
+      {"mrf.max_input_mps2", real(m.max_input_mps2)},
+      {"mrf.max_speed_mps", real(m.max_speed_mps)},
+      {"mrf.horizon_s", real(m.horizon_s)},
+      {"mrf.period_s", real(m.period_s)},
+      {"mrf.alignment_scale", real(m.alignment_scale)},
+      {"mrf.input_scale", real(m.input_scale)},
+      {"mrf.input_turn_scale_rad", real(m.input_turn_scale_rad)},
+      {"mrf.velocity_scale_mps", real(m.velocity_scale_mps)},
+      {"mrf.smoothing", real(m.smoothing)},
+      {"mrf.collision_radius_m", real(m.collision_radius_m)},
+      {"mrf.collision_penalty", real(m.collision_penalty)},
+      {"mrf.convergence_epsilon", real(m.convergence_epsilon)},
+      {"mrf.max_iterations", integer(m.max_iterations)},
+      {"vasarhelyi.flock_speed_mps", real(v.flock_speed_mps)},
+      {"vasarhelyi.max_speed_mps", real(v.max_speed_mps)},
+      {"vasarhelyi.repulsion_range_m", real(v.repulsion_range_m)},
+      {"vasarhelyi.repulsion_gain_per_s", real(v.repulsion_gain_per_s)},
+      {"vasarhelyi.friction_range_m", real(v.friction_range_m)},
+      {"vasarhelyi.friction_gain", real(v.friction_gain)},
+      {"vasarhelyi.friction_slack_mps", real(v.friction_slack_mps)},
+      {"vasarhelyi.friction_slope_per_s", real(v.friction_slope_per_s)},
+      {"vasarhelyi.friction_accel_mps2", real(v.friction_accel_mps2)},
+      {"vasarhelyi.cohesion_range_m", real(v.cohesion_range_m)},
+      {"vasarhelyi.cohesion_gain_per_s", real(v.cohesion_gain_per_s)},
+      {"vasarhelyi.leader_gain", real(v.leader_gain)},
+      {"vehicle.kind", text(veh.kind)},
+      {"vehicle.time_constant_s", real(veh.time_constant_s)},
+      {"vehicle.delay_s", real(veh.delay_s)},
+      {"vehicle.noise_mps", real(veh.noise_mps)},
+      {"vehicle.substep_s", real(veh.substep_s)},
+      {"vehicle.max_speed_mps", real(veh.max_speed_mps)},
+      {"scenario.name", text(sc.name)},
+      {"scenario.vehicles", integer(sc.vehicles)},
+      {"scenario.duration_s", real(sc.duration_s)},
+      {"scenario.init_box_m", real(sc.init_box_m)},
+      {"scenario.init_min_spacing_m", real(sc.init_min_spacing_m)},
+      {"scenario.altitude_m", real(sc.altitude_m)},
+      {"path.kind", text(pa.kind)},
+      {"path.start_x_m", real(pa.start_m.x())},
+      {"path.start_y_m", real(pa.start_m.y())},
+      {"path.speed_mps", real(pa.speed_mps)},
+      {"path.hold_s", real(pa.hold_s)},
+      {"path.heading_deg", degrees(pa.heading_rad)},
+      {"path.s_leg_m", real(pa.s_leg_m)},
+      {"path.s_radius_m", real(pa.s_radius_m)},
+      {"path.circle_radius_m", real(pa.circle_radius_m)},
+      {"path.waypoints_file", text(waypoints_file)},
+      {"failsafe.pose_timeout_s", real(fs.pose_timeout_s)},
+      {"failsafe.land_after_s", real(fs.land_after_s)},
+      {"failsafe.leader_timeout_s", real(fs.leader_timeout_s)},
+      {"failsafe.neighbour_timeout_s", real(fs.neighbour_timeout_s)},
+      {"failsafe.command_timeout_s", real(fs.command_timeout_s)},
+  };
+  for (const auto& [key, entry] : table) {
+    auto it = keys.find(key);
+    if (it == keys.end()) return fail(origin, entry.line, "unknown key '" + key + "'");
+    if (auto ok = it->second(entry.value); !ok)
+      return fail(origin, entry.line, "bad value for '" + key + "': " + ok.error());
+  }
+  auto line_of = [&](const std::string& key) {
+    auto it = table.find(key);
+    return it == table.end() ? 0 : it->second.line;
+  };
+  if (p.controller != "mrf" && p.controller != "vasarhelyi")
+    return fail(origin, line_of("preset.controller"),
+                "bad value for 'preset.controller': '" + p.controller + "' (expected mrf or vasarhelyi)");
+  if (auto ok = m.validate(); !ok) return fail(origin, line_of("mrf." + ok.error().field), "mrf." + ok.error().message);
+  if (auto ok = v.validate(); !ok)
+    return fail(origin, line_of("vasarhelyi." + ok.error().field), "vasarhelyi." + ok.error().message);
+  if (auto ok = veh.validate(); !ok)
+    return fail(origin, line_of("vehicle." + ok.error().field), "vehicle." + ok.error().message);
+  if (sc.vehicles < 1 || sc.vehicles > 500)
+    return fail(origin, line_of("scenario.vehicles"), "scenario.vehicles = " + std::to_string(sc.vehicles) + " must be in 1..500");
+  if (!(sc.duration_s > 0)) return fail(origin, line_of("scenario.duration_s"), "scenario.duration_s must be > 0");
+  if (!(sc.init_box_m >= 0)) return fail(origin, line_of("scenario.init_box_m"), "scenario.init_box_m must be >= 0");
+  if (!(sc.init_min_spacing_m >= 0)) return fail(origin, line_of("scenario.init_min_spacing_m"), "scenario.init_min_spacing_m must be >= 0");
+  for (const auto& [key, val] : {std::pair{"failsafe.pose_timeout_s", fs.pose_timeout_s},
+                                 {"failsafe.land_after_s", fs.land_after_s},
+                                 {"failsafe.leader_timeout_s", fs.leader_timeout_s},
+                                 {"failsafe.neighbour_timeout_s", fs.neighbour_timeout_s},
+                                 {"failsafe.command_timeout_s", fs.command_timeout_s}}) {
+    if (!(val > 0 && val < 60)) return fail(origin, line_of(key), std::string(key) + " must be in (0, 60) s");
+  }
+  if (!waypoints_file.empty()) {
+    std::filesystem::path wp(waypoints_file);
+    if (wp.is_relative() && origin != "<text>") wp = std::filesystem::path(std::string(origin)).parent_path() / wp;
+    auto content = slurp(wp.string());
+    if (!content) return fail(origin, line_of("path.waypoints_file"), "path.waypoints_file: " + content.error());
+    auto pts = core::parse_waypoints(*content);
+    if (!pts) return fail(origin, line_of("path.waypoints_file"), "path.waypoints_file '" + wp.string() + "': " + pts.error());
+    pa.waypoints_m = *pts;
+  }
+  if (auto path = core::make_path(pa); !path) return fail(origin, line_of("path.kind"), "path: " + path.error());
+  return p;
+}
+
+std::string scenario_dir() {
+  if (const char* env = std::getenv("FLOCK_SCENARIO_DIR"); env && *env) return env;
+  return (std::filesystem::path(preset_dir()).parent_path() / "scenarios").string();
+}
+
+namespace {
+
+struct Resolved {
+  std::string path;
+  std::string name;
+};
+
+std::expected<Resolved, ConfigError> resolve(const std::string& name_or_path, const std::string& dir,
+                                             const char* what) {
+  namespace fs = std::filesystem;
+  const bool looks_like_path = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".conf");
+  if (looks_like_path) return Resolved{name_or_path, fs::path(name_or_path).stem().string()};
+  const std::string path = (fs::path(dir) / (name_or_path + ".conf")).string();
+  if (fs::exists(path)) return Resolved{path, name_or_path};
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".conf") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  return std::unexpected(ConfigError{std::string("unknown ") + what + " '" + name_or_path + "' (available: " +
+                                     (known.empty() ? "none found in " + dir : known) + ")"});
+}
+
+}  // namespace
+
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario) {
+  auto preset = resolve(name_or_path, preset_dir(), "preset");
+  if (!preset) return std::unexpected(preset.error());
+  auto table = read_config_file(preset->path);
+  if (!table) return std::unexpected(table.error());
+  if (!scenario.empty()) {
+    auto sc = resolve(scenario, scenario_dir(), "scenario");
+    if (!sc) return std::unexpected(sc.error());
+    auto overlay = read_config_file(sc->path);
+    if (!overlay) return std::unexpected(overlay.error());
+    for (const auto& [key, entry] : *overlay) {
+      if (!key.starts_with("scenario.") && !key.starts_with("path."))
+        return fail(sc->path, entry.line, "a scenario file may only set scenario.* and path.* keys, not '" + key + "'");
+      (*table)[key] = entry;
+    }
+  }
+  return preset_from_table(*table, preset->name, preset->path);
+}
+
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path) {
+  return load_preset(name_or_path, "");
+}
+
+}  // namespace flock::config

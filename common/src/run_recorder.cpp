@@ -1,0 +1,229 @@
+#include "flock/common/run_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace flock::common {
+namespace {
+
+constexpr double kFormationOrder = 0.95;
+constexpr double kFormationDistanceFactor = 1.5;
+constexpr double kFormationHold_s = 5.0;
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2 == 1) return *mid;
+  const double hi = *mid;
+  return 0.5 * (hi + *std::max_element(v.begin(), mid));
+}
+
+std::string python_for_plots() {
+  if (const char* env = std::getenv("FLOCK_PYTHON"); env && *env) return env;
+  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+std::string script_dir() {
+  if (const char* env = std::getenv("FLOCK_SCRIPT_DIR"); env && *env) return env;
+#ifdef FLOCK_SOURCE_SCRIPT_DIR
+  return FLOCK_SOURCE_SCRIPT_DIR;
+#else
+  return "scripts";
+#endif
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(RunInfo info) : info_(std::move(info)) {}
+
+void RunRecorder::record(double t_s, const std::vector<RecordedVehicle>& vehicles) {
+  std::vector<RecordedVehicle> frame = vehicles;
+  std::sort(frame.begin(), frame.end(), [](const auto& a, const auto& b) { return a.state.id < b.state.id; });
+  std::vector<core::VehicleState> states;
+  std::vector<std::vector<int>> neighbours;
+  states.reserve(frame.size());
+  for (const auto& v : frame) {
+    states.push_back(v.state);
+    neighbours.push_back(v.neighbour_ids);
+  }
+  metrics_.push_back(core::compute_instant_metrics(states, neighbours, info_.collision_radius_m));
+  times_s_.push_back(t_s);
+  frames_.push_back(std::move(frame));
+}
+
+RunSummary RunRecorder::summarize() const {
+  RunSummary s;
+  s.info = info_;
+  const std::size_t n = times_s_.size();
+  if (n == 0) return s;
+  s.duration_s = times_s_.back() - times_s_.front() + info_.dt_s;
+  for (const auto& f : frames_) s.vehicles = std::max<int>(s.vehicles, static_cast<int>(f.size()));
+
+  const double d_t = info_.desired_distance_m;
+  std::optional<std::size_t> formed_at;
+  std::optional<std::size_t> run_start;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool ok = metrics_[i].order >= kFormationOrder && metrics_[i].d_max_m <= kFormationDistanceFactor * d_t;
+    if (!ok) {
+      run_start.reset();
+      continue;
+    }
+    if (!run_start) run_start = i;
+    if (times_s_[i] - times_s_[*run_start] + 1e-9 >= kFormationHold_s) {
+      formed_at = run_start;
+      break;
+    }
+  }
+  const std::size_t w0 = formed_at.value_or(0);
+  if (formed_at) s.formation_time_s = times_s_[*formed_at];
+  double order_sum = 0, d_avg_sum = 0, d_max_sum = 0, err_sum = 0;
+  s.order_min = 1.0;
+  for (std::size_t i = w0; i < n; ++i) {
+    order_sum += metrics_[i].order;
+    s.order_min = std::min(s.order_min, metrics_[i].order);
+    d_avg_sum += metrics_[i].d_avg_m;
+    d_max_sum += metrics_[i].d_max_m;
+    err_sum += std::abs(metrics_[i].d_avg_m - d_t);
+  }
+  const double w = static_cast<double>(n - w0);
+  s.order_mean = order_sum / w;
+  s.d_avg_mean_m = d_avg_sum / w;
+  s.d_max_mean_m = d_max_sum / w;
+  s.distance_error_m = err_sum / w;
+
+  s.d_min_m = std::numeric_limits<double>::infinity();
+  for (const auto& m : metrics_) {
+    s.d_min_m = std::min(s.d_min_m, m.d_min_m);
+    if (m.unsafe) ++s.unsafe_steps;
+  }
+
+  // Effort over every follower sample; path length per follower, then the mean.
+  double e_sum = 0, e_sq = 0;
+  long e_count = 0;
+  std::map<int, double> path_m;
+  std::map<int, core::Vec3> last_pos;
+  for (const auto& frame : frames_) {
+    for (const auto& v : frame) {
+      if (v.state.role == core::Role::kLeader) continue;
+      const double u = v.state.last_input_mps2.norm();
+      e_sum += u;
+      e_sq += u * u;
+      ++e_count;
+      auto it = last_pos.find(v.state.id);
+      if (it != last_pos.end()) path_m[v.state.id] += (v.state.position_m - it->second).norm();
+      else path_m[v.state.id] = 0.0;
+      last_pos[v.state.id] = v.state.position_m;
+    }
+  }
+  if (e_count > 0) {
+    s.effort_mean_mps2 = e_sum / e_count;
+    s.effort_std_mps2 = std::sqrt(std::max(0.0, e_sq / e_count - s.effort_mean_mps2 * s.effort_mean_mps2));
+  }
+  if (!path_m.empty()) {
+    double total = 0;
+    for (const auto& [id, len] : path_m) total += len;
+    s.path_length_mean_m = total / static_cast<double>(path_m.size());
+  }
+  s.step_time_us_median = median(step_times_us_);
+  return s;
+}
+
+std::string summary_to_json(const RunSummary& s) {
+  std::ostringstream o;
+  auto str = [](const std::string& v) {
+    std::string out = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') out += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) out += c;
+    }
+    return out + "\"";
+  };
+  o << "{\n";
+  o << "  \"controller\": " << str(s.info.controller) << ",\n";
+  o << "  \"preset\": " << str(s.info.preset) << ",\n";
+  o << "  \"scenario\": " << str(s.info.scenario) << ",\n";
+  o << "  \"seed\": " << s.info.seed << ",\n";
+  o << "  \"vehicles\": " << s.vehicles << ",\n";
+  o << "  \"duration_s\": " << num(s.duration_s) << ",\n";
+  o << "  \"dt_s\": " << num(s.info.dt_s) << ",\n";
+  o << "  \"desired_distance_m\": " << num(s.info.desired_distance_m) << ",\n";
+  o << "  \"formation_time_s\": " << (s.formation_time_s ? num(*s.formation_time_s) : "null") << ",\n";
+  o << "  \"order_mean\": " << num(s.order_mean) << ",\n";
+  o << "  \"order_min\": " << num(s.order_min) << ",\n";
+  o << "  \"d_avg_mean_m\": " << num(s.d_avg_mean_m) << ",\n";
+  o << "  \"d_max_mean_m\": " << num(s.d_max_mean_m) << ",\n";
+  o << "  \"distance_error_m\": " << num(s.distance_error_m) << ",\n";
+  o << "  \"d_min_m\": " << num(s.d_min_m) << ",\n";
+  o << "  \"unsafe_steps\": " << s.unsafe_steps << ",\n";
+  o << "  \"effort_mean_mps2\": " << num(s.effort_mean_mps2) << ",\n";
+  o << "  \"effort_std_mps2\": " << num(s.effort_std_mps2) << ",\n";
+  o << "  \"path_length_mean_m\": " << num(s.path_length_mean_m);
+  if (s.step_time_us_median >= 0) o << ",\n  \"step_time_us_median\": " << num(s.step_time_us_median);
+  else o << ",\n  \"step_time_us_median\": null";
+  for (const auto& [k, v] : s.extras) o << ",\n  " << str(k) << ": " << num(v);
+  o << "\n}\n";
+  return o.str();
+}
+
+std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir, bool plot,
+                                                          const std::map<std::string, double>& extras) const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return std::unexpected("cannot create run folder '" + dir + "': " + ec.message());
+  {
+    std::ofstream csv(fs::path(dir) / "timeseries.csv");
+    if (!csv) return std::unexpected("cannot write '" + dir + "/timeseries.csv'");
+    csv << "t_s,id,role,mode,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ux_mps2,uy_mps2,uz_mps2,"
+           "order,d_min_m,d_avg_m,d_max_m,unsafe,neighbours\n";
+    char buf[512];
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const auto& m = metrics_[i];
+      for (const auto& v : frames_[i]) {
+        std::string nb;
+        for (int id : v.neighbour_ids) nb += (nb.empty() ? "" : "|") + std::to_string(id);
+        const auto& st = v.state;
+        std::snprintf(buf, sizeof buf,
+                      "%.4f,%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,",
+                      times_s_[i], st.id, st.role == core::Role::kLeader ? "leader" : "follower",
+                      v.mode.c_str(), st.position_m.x(), st.position_m.y(), st.position_m.z(),
+                      st.velocity_mps.x(), st.velocity_mps.y(), st.velocity_mps.z(), st.last_input_mps2.x(),
+                      st.last_input_mps2.y(), st.last_input_mps2.z(), m.order, m.d_min_m, m.d_avg_m,
+                      m.d_max_m, m.unsafe ? 1 : 0);
+        csv << buf << nb << "\n";
+      }
+    }
+    if (!csv) return std::unexpected("write error on '" + dir + "/timeseries.csv'");
+  }
+  RunSummary s = summarize();
+  s.extras = extras;
+  if (step_times_us_.empty()) s.step_time_us_median = -1;  // no timing recorded: null
+  {
+    std::ofstream js(fs::path(dir) / "summary.json");
+    if (!js) return std::unexpected("cannot write '" + dir + "/summary.json'");
+    js << summary_to_json(s);
+  }
+  if (plot) {
+    const std::string cmd = python_for_plots() + " '" + script_dir() + "/plot_run.py' '" + dir + "' --dt-target " +
+                            num(info_.desired_distance_m) + " > '" + dir + "/plot.log' 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+      return std::unexpected("plotting failed (see " + dir + "/plot.log); CSV and summary were written");
+  }
+  return s;
+}
+
+}  // namespace flock::common
