@@ -1,0 +1,18 @@
+# Bridges area (mocap_bridge, tello_bridge). Included from tests/unit/CMakeLists.txt.
+# Real NatNet captures live beside the repository in ../shared/testdata/natnet; the tests read
+# them from FLOCK_NATNET_TESTDATA_DIR (configure time) or $FLOCK_TESTDATA_DIR (run time).
+set(FLOCK_NATNET_TESTDATA_DIR "${CMAKE_CURRENT_LIST_DIR}/../../../shared/testdata/natnet"
+    CACHE PATH "Directory holding the real NatNet packets (mocapframe_packet_v3.bin, traffic.pcapng)")
+set(_bridges_dir ${CMAKE_CURRENT_LIST_DIR}/bridges)
+
+add_executable(flock_test_natnet
+  ${_bridges_dir}/natnet_real_packets_test.cpp
+  ${_bridges_dir}/natnet_pcap_replay_test.cpp
+  ${_bridges_dir}/natnet_roundtrip_test.cpp
+  ${_bridges_dir}/natnet_malformed_test.cpp
+  ${_bridges_dir}/natnet_frame_conversion_test.cpp
+)
+target_link_libraries(flock_test_natnet PRIVATE flock::natnet GTest::gtest_main)
+target_compile_definitions(flock_test_natnet PRIVATE
+  FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
+gtest_discover_tests(flock_test_natnet PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
