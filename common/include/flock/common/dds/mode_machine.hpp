@@ -1,0 +1,79 @@
+#pragma once
+// The agent's failsafe mode machine (architecture.md, "Failsafes"):
+//   WAITING --START--> FLOCKING --leader lost--> HOLD(leader) --leader back--> FLOCKING
+//   any airborne mode --own pose lost--> HOLD(pose) --pose back--> previous mode
+//                                         HOLD(pose) --land_after_s--> LANDING --landing_s--> LANDED
+//   HOLD / LAND missions --> HOLD(operator) / LANDING(operator); START resumes from HOLD(operator)
+//   EMERGENCY_STOP --> EMERGENCY (latched; only TAKEOFF re-arms, into WAITING)
+// Pure and clock-free: every call takes the current time in seconds (any monotonic origin) and the
+// ages of the latest samples; it never reads a clock, logs or does I/O. It decides the mode and the
+// action the node must command; the node does the DDS and the control.
+
+#include "flock/common/config.hpp"
+
+#include <optional>
+#include <string_view>
+
+namespace flock::dds {
+
+enum class Mode { kWaiting, kFlocking, kHold, kLanding, kLanded, kEmergency };
+enum class Reason { kNone, kOperator, kLeaderLost, kPoseLost, kEmergencyStop };
+enum class Mission { kTakeoff, kStart, kHold, kLand, kEmergencyStop, kJog };
+
+/// What the node commands in the current mode.
+enum class Action {
+  kHover,          ///< zero velocity
+  kFlock,          ///< run the controller with the leader
+  kHoldSeparated,  ///< run the controller without the leader (keep separation, no travel)
+  kLand,           ///< descend in place
+  kMotorsOff,      ///< emergency: zero everything, motors off
+};
+
+std::string_view to_string(Mode m);
+std::string_view to_string(Reason r);
+std::string_view to_string(Mission m);
+
+struct Transition {
+  Mode from;
+  Mode to;
+  Reason reason;
+};
+
+/// Ages of the latest samples at `now_s`; nullopt = never received.
+struct Freshness {
+  std::optional<double> pose_age_s;
+  std::optional<double> leader_age_s;
+};
+
+class ModeMachine {
+ public:
+  /// `needs_leader`: false for the leader itself. `landing_s`: LANDING → LANDED after this long.
+  ModeMachine(const config::FailsafeParams& params, bool needs_leader, double landing_s = 3.0);
+
+  std::optional<Transition> on_mission(Mission mission, double now_s, const Freshness& fresh);
+  /// Time-driven checks (pose and leader timeouts, landing); call every control period.
+  std::optional<Transition> update(double now_s, const Freshness& fresh);
+
+  Mode mode() const { return mode_; }
+  Reason reason() const { return reason_; }
+  Action action() const;
+  bool started() const { return started_; }
+
+ private:
+  std::optional<Transition> go(Mode to, Reason reason, double now_s);
+  bool pose_lost(const Freshness& f) const;
+  bool leader_lost(const Freshness& f) const;
+  bool airborne() const;
+
+  config::FailsafeParams params_;
+  bool needs_leader_;
+  double landing_s_;
+  Mode mode_ = Mode::kWaiting;
+  Reason reason_ = Reason::kNone;
+  bool started_ = false;
+  double entered_s_ = 0.0;
+  Mode resume_mode_ = Mode::kWaiting;
+  Reason resume_reason_ = Reason::kNone;
+};
+
+}  // namespace flock::dds

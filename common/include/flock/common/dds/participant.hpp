@@ -1,0 +1,171 @@
+#pragma once
+// One DDS participant per process, built from an XML profile (config/dds/flock_profiles.xml):
+// the profile chooses the transport and discovery (loopback/SHM, LAN multicast, LAN unicast with
+// initial peers, Discovery Server client, UDP-only); the domain id and the swarm name (a DDS
+// partition on the one publisher and subscriber) come from flags. Every create_* is checked, and
+// teardown is delete_contained_entities() then delete_participant(). Writers and readers returned
+// here are handles owned by the participant: they are valid until the Participant is destroyed,
+// and reader callbacks stop before the destructor returns. Callbacks run on Fast DDS threads.
+
+#include "flock/common/dds/error.hpp"
+#include "flock/common/dds/topics.hpp"
+
+#include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <expected>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace flock::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  std::string swarm = "flock";       ///< DDS partition; separates swarms on one domain
+  std::string profile = "loopback";  ///< participant profile name in the XML file
+  std::string profiles_file;         ///< empty: default_profiles_file()
+  std::string node_name = "flock";   ///< participant name, shown by discovery tools
+};
+
+/// $FLOCK_DDS_PROFILES if set, else the source tree's config/dds/flock_profiles.xml.
+std::string default_profiles_file();
+
+template <class Msg>
+struct ReaderCallbacks {
+  std::function<void(const Msg&, const fdds::SampleInfo&)> on_sample;
+  std::function<void(const fdds::RequestedDeadlineMissedStatus&)> on_deadline_missed;
+  std::function<void(const fdds::LivelinessChangedStatus&)> on_liveliness_changed;
+  std::function<void(const fdds::SubscriptionMatchedStatus&)> on_matched;
+};
+
+template <class Msg>
+class Writer {
+ public:
+  Writer() = default;
+  explicit Writer(fdds::DataWriter* w) : writer_(w) {}
+  bool write(Msg& sample) { return writer_ != nullptr && writer_->write(&sample); }
+  fdds::InstanceHandle_t handle() const { return writer_->get_instance_handle(); }
+  fdds::DataWriter* raw() const { return writer_; }
+  explicit operator bool() const { return writer_ != nullptr; }
+
+ private:
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+template <class Msg>
+class Reader {
+ public:
+  Reader() = default;
+  explicit Reader(fdds::DataReader* r) : reader_(r) {}
+  fdds::DataReader* raw() const { return reader_; }
+  explicit operator bool() const { return reader_ != nullptr; }
+
+ private:
+  fdds::DataReader* reader_ = nullptr;
+};
+
+namespace detail {
+template <class Msg>
+class CallbackListener final : public fdds::DataReaderListener {
+ public:
+  explicit CallbackListener(ReaderCallbacks<Msg> cb) : cb_(std::move(cb)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    Msg sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && cb_.on_sample) cb_.on_sample(sample, info);
+    }
+  }
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
+    if (cb_.on_deadline_missed) cb_.on_deadline_missed(s);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (cb_.on_liveliness_changed) cb_.on_liveliness_changed(s);
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    if (cb_.on_matched) cb_.on_matched(s);
+  }
+
+ private:
+  ReaderCallbacks<Msg> cb_;
+};
+}  // namespace detail
+
+class Participant {
+ public:
+  static std::expected<std::unique_ptr<Participant>, DdsError> create(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class Msg>
+  std::expected<Writer<Msg>, DdsError> make_writer(const EndpointOptions& options = {}) {
+    auto topic = topic_for<Msg>();
+    if (!topic) return std::unexpected(topic.error());
+    auto w = create_writer(*topic, TopicTraits<Msg>::kName, options);
+    if (!w) return std::unexpected(w.error());
+    return Writer<Msg>(*w);
+  }
+
+  template <class Msg>
+  std::expected<Reader<Msg>, DdsError> make_reader(ReaderCallbacks<Msg> callbacks,
+                                                   const EndpointOptions& options = {}) {
+    auto topic = topic_for<Msg>();
+    if (!topic) return std::unexpected(topic.error());
+    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks));
+    auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get());
+    if (!r) return std::unexpected(r.error());
+    std::lock_guard lock(mutex_);
+    listeners_.push_back(std::move(listener));
+    return Reader<Msg>(*r);
+  }
+
+  fdds::DomainParticipant* raw() const { return participant_; }
+  const ParticipantOptions& options() const { return options_; }
+
+ private:
+  explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+  template <class Msg>
+  std::expected<fdds::Topic*, DdsError> topic_for() {
+    return find_or_create_topic(TopicTraits<Msg>::kName,
+                                [] { return new typename TopicTraits<Msg>::PubSubType(); });
+  }
+  std::expected<fdds::Topic*, DdsError> find_or_create_topic(
+      const std::string& name, const std::function<fdds::TopicDataType*()>& make_type);
+  std::expected<fdds::DataWriter*, DdsError> create_writer(fdds::Topic* topic,
+                                                           const std::string& topic_name,
+                                                           const EndpointOptions& options);
+  std::expected<fdds::DataReader*, DdsError> create_reader(fdds::Topic* topic,
+                                                           const std::string& topic_name,
+                                                           const EndpointOptions& options,
+                                                           fdds::DataReaderListener* listener);
+
+  ParticipantOptions options_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+  int filter_count_ = 0;
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+};
+
+}  // namespace flock::dds

@@ -1,0 +1,33 @@
+#pragma once
+// A small per-process status report (JSON) that nodes rewrite now and then and at exit, so that
+// supervisors and tests can read counters and mode transitions without parsing logs. Keys are
+// flat numbers or strings plus one "events" array of {t_s, text}. Writes go to a temporary file
+// renamed into place, so a reader never sees half a file.
+
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace flock::dds {
+
+class StatusFile {
+ public:
+  explicit StatusFile(std::string path) : path_(std::move(path)) {}
+  void set(const std::string& key, double value);
+  void set(const std::string& key, const std::string& value);
+  void event(double t_s, const std::string& text);
+  /// No-op with an empty path. Returns false if the file could not be written.
+  bool write() const;
+
+ private:
+  std::string path_;
+  mutable std::mutex mutex_;
+  std::map<std::string, double> numbers_;
+  std::map<std::string, std::string> strings_;
+  std::vector<std::pair<double, std::string>> events_;
+};
+
+std::string json_escape(const std::string& s);
+
+}  // namespace flock::dds

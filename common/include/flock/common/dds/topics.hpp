@@ -1,0 +1,56 @@
+#pragma once
+// The swarm's topics (architecture.md, "Topics"): name, IDL type and the XML profile that holds the
+// QoS of each endpoint. Deadlines depend on the control period, so they are the one QoS set in code:
+// deadline = deadline_periods × period (pose: the control period, since pose sources publish at
+// least that fast). Everything else (reliability, history, durability, liveliness) lives in
+// config/dds/flock_profiles.xml under "<topic>_writer" / "<topic>_reader".
+
+#include <flock/msg/flock_msgsPubSubTypes.h>
+
+#include <optional>
+
+namespace flock::dds {
+
+template <class Msg>
+struct TopicTraits;
+
+template <>
+struct TopicTraits<msg::MocapPose> {
+  using PubSubType = msg::MocapPosePubSubType;
+  static constexpr const char* kName = "pose";
+};
+template <>
+struct TopicTraits<msg::UavState> {
+  using PubSubType = msg::UavStatePubSubType;
+  static constexpr const char* kName = "state";
+};
+template <>
+struct TopicTraits<msg::VelocityCommand> {
+  using PubSubType = msg::VelocityCommandPubSubType;
+  static constexpr const char* kName = "velocity_command";
+};
+template <>
+struct TopicTraits<msg::MissionCommand> {
+  using PubSubType = msg::MissionCommandPubSubType;
+  static constexpr const char* kName = "mission_command";
+};
+template <>
+struct TopicTraits<msg::SwarmMetrics> {
+  using PubSubType = msg::SwarmMetricsPubSubType;
+  static constexpr const char* kName = "metrics";
+};
+template <>
+struct TopicTraits<msg::VehicleStatus> {
+  using PubSubType = msg::VehicleStatusPubSubType;
+  static constexpr const char* kName = "vehicle_status";
+};
+
+/// Per-endpoint QoS that code decides; nullopt keeps the XML profile's value.
+struct EndpointOptions {
+  std::optional<double> deadline_s;
+  /// Reader only: SQL content filter on the topic (e.g. "id = 3"), applied writer-side where the
+  /// transport allows. A filter Fast DDS refuses falls back to the plain topic with a warning.
+  std::optional<std::string> content_filter;
+};
+
+}  // namespace flock::dds

@@ -1,0 +1,58 @@
+#pragma once
+// Sample validation at the DDS boundary: a sample with a non-finite number, a value outside the
+// physical limits, an id outside 1..max_id, or an id another writer already owns is rejected
+// before it reaches the controller. RejectLog counts every rejection and logs each distinct
+// (topic, reason, id) once, with the offending detail.
+
+#include <flock/msg/flock_msgs.h>
+
+#include <spdlog/logger.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <tuple>
+
+namespace flock::dds {
+
+enum class RejectReason { kNotFinite, kOutOfRange, kBadId, kDuplicateId };
+std::string_view to_string(RejectReason r);
+
+struct ValidationLimits {
+  double max_abs_position_m = 1000.0;
+  double max_speed_mps = 20.0;
+  double max_input_mps2 = 50.0;
+  std::uint32_t max_id = 254;
+};
+
+struct Rejection {
+  RejectReason reason;
+  std::string detail;
+};
+
+std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& limits);
+std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& limits);
+std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& limits);
+std::optional<Rejection> validate(const msg::MissionCommand& s, const ValidationLimits& limits);
+
+class RejectLog {
+ public:
+  explicit RejectLog(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+  void reject(std::string_view topic, std::uint32_t id, const Rejection& r);
+  std::uint64_t total() const { return total_.load(); }
+  std::uint64_t count(RejectReason r) const { return by_reason_[static_cast<int>(r)].load(); }
+
+ private:
+  std::shared_ptr<spdlog::logger> log_;
+  std::atomic<std::uint64_t> total_{0};
+  std::atomic<std::uint64_t> by_reason_[4]{};
+  std::mutex mutex_;
+  std::set<std::tuple<std::string, int, std::uint32_t>> logged_;
+};
+
+}  // namespace flock::dds

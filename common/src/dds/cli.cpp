@@ -1,0 +1,34 @@
+#include "flock/common/dds/cli.hpp"
+
+#include "flock/common/dds/logging.hpp"
+
+namespace flock::dds {
+
+void add_common_options(CLI::App& app, CommonOptions& o) {
+  app.set_config("--config", "", "Config file of flag values (name = value); flags override it");
+  app.add_option("--domain", o.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--swarm", o.swarm, "Swarm name (DDS partition)")->capture_default_str();
+  app.add_option("--dds-profile", o.profile,
+                 "Participant profile: loopback, lan_multicast, lan_unicast, discovery_client, "
+                 "udp_only, udp_only_discovery_client")
+      ->capture_default_str();
+  app.add_option("--dds-profiles-file", o.profiles_file,
+                 "Fast DDS XML profiles file (default: $FLOCK_DDS_PROFILES or config/dds/flock_profiles.xml)");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  app.add_option("--preset", o.preset, "Preset name or .conf path (config/presets)")->capture_default_str();
+}
+
+std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,
+                                                                    const std::string& node_name) {
+  if (auto lvl = set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
+  if (o.swarm.empty()) return std::unexpected(std::string("--swarm must not be empty"));
+  ParticipantOptions p;
+  p.domain_id = o.domain_id;
+  p.swarm = o.swarm;
+  p.profile = o.profile;
+  p.profiles_file = o.profiles_file;
+  p.node_name = node_name;
+  return p;
+}
+
+}  // namespace flock::dds

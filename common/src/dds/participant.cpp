@@ -1,0 +1,162 @@
+#include "flock/common/dds/participant.hpp"
+
+#include "flock/common/dds/logging.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+
+#include <cstdlib>
+#include <set>
+
+#ifndef FLOCK_SOURCE_DDS_PROFILE
+#define FLOCK_SOURCE_DDS_PROFILE "config/dds/flock_profiles.xml"
+#endif
+
+namespace flock::dds {
+namespace {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::expected<void, DdsError> load_profiles_once(const std::string& file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard lock(mutex);
+  if (loaded.contains(file)) return {};
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
+      ReturnCode_t::RETCODE_OK) {
+    return std::unexpected(DdsError{DdsErrc::kProfileFile,
+                                    "cannot load Fast DDS XML profiles from '" + file + "'"});
+  }
+  loaded.insert(file);
+  return {};
+}
+
+}  // namespace
+
+std::string default_profiles_file() {
+  if (const char* env = std::getenv("FLOCK_DDS_PROFILES"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return FLOCK_SOURCE_DDS_PROFILE;
+}
+
+std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
+    const ParticipantOptions& options) {
+  auto log = make_logger("dds");
+  const std::string file = options.profiles_file.empty() ? default_profiles_file()
+                                                          : options.profiles_file;
+  if (auto loaded = load_profiles_once(file); !loaded) return std::unexpected(loaded.error());
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile(options.profile, pqos) != ReturnCode_t::RETCODE_OK) {
+    return std::unexpected(DdsError{DdsErrc::kProfile, "no participant profile '" + options.profile +
+                                                           "' in '" + file + "'"});
+  }
+  pqos.name(options.node_name);
+
+  std::unique_ptr<Participant> self(new Participant(options));
+  self->participant_ = factory->create_participant(options.domain_id, pqos);
+  if (self->participant_ == nullptr) {
+    return std::unexpected(DdsError{
+        DdsErrc::kParticipant, "cannot create a participant on domain " +
+                                   std::to_string(options.domain_id) + " with profile '" +
+                                   options.profile + "'"});
+  }
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(options.swarm.c_str());
+  self->publisher_ = self->participant_->create_publisher(pub_qos);
+  if (self->publisher_ == nullptr) {
+    return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot create the publisher for swarm '" +
+                                                             options.swarm + "'"});
+  }
+  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  sub_qos.partition().push_back(options.swarm.c_str());
+  self->subscriber_ = self->participant_->create_subscriber(sub_qos);
+  if (self->subscriber_ == nullptr) {
+    return std::unexpected(DdsError{DdsErrc::kSubscriber, "cannot create the subscriber for swarm '" +
+                                                              options.swarm + "'"});
+  }
+  log->debug("participant '{}' on domain {} (profile '{}', swarm '{}')", options.node_name,
+             options.domain_id, options.profile, options.swarm);
+  return self;
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+std::expected<fdds::Topic*, DdsError> Participant::find_or_create_topic(
+    const std::string& name, const std::function<fdds::TopicDataType*()>& make_type) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  fdds::TypeSupport type(make_type());
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty()) {
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      return std::unexpected(DdsError{DdsErrc::kType, "cannot register type '" + type_name + "'"});
+    }
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    return std::unexpected(DdsError{DdsErrc::kTopic, "cannot create topic '" + name + "'"});
+  }
+  topics_[name] = topic;
+  return topic;
+}
+
+std::expected<fdds::DataWriter*, DdsError> Participant::create_writer(
+    fdds::Topic* topic, const std::string& topic_name, const EndpointOptions& options) {
+  fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
+  const std::string profile = topic_name + "_writer";
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return std::unexpected(DdsError{DdsErrc::kProfile, "no data_writer profile '" + profile + "'"});
+  }
+  if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
+  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos);
+  if (writer == nullptr) {
+    return std::unexpected(DdsError{DdsErrc::kWriter, "cannot create a writer on '" + topic_name + "'"});
+  }
+  return writer;
+}
+
+std::expected<fdds::DataReader*, DdsError> Participant::create_reader(
+    fdds::Topic* topic, const std::string& topic_name, const EndpointOptions& options,
+    fdds::DataReaderListener* listener) {
+  fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
+  const std::string profile = topic_name + "_reader";
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return std::unexpected(DdsError{DdsErrc::kProfile, "no data_reader profile '" + profile + "'"});
+  }
+  if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
+
+  fdds::TopicDescription* description = topic;
+  if (options.content_filter) {
+    std::lock_guard lock(mutex_);
+    const std::string name = topic_name + "_filtered_" + std::to_string(filter_count_++);
+    fdds::ContentFilteredTopic* filtered =
+        participant_->create_contentfilteredtopic(name, topic, *options.content_filter, {});
+    if (filtered != nullptr) {
+      description = filtered;
+    } else {
+      make_logger("dds")->warn("content filter '{}' refused on '{}': reading the whole topic",
+                               *options.content_filter, topic_name);
+    }
+  }
+  fdds::DataReader* reader =
+      subscriber_->create_datareader(description, qos, listener, fdds::StatusMask::all());
+  if (reader == nullptr) {
+    return std::unexpected(DdsError{DdsErrc::kReader, "cannot create a reader on '" + topic_name + "'"});
+  }
+  return reader;
+}
+
+}  // namespace flock::dds
