@@ -16,3 +16,11 @@ target_link_libraries(flock_test_natnet PRIVATE flock::natnet GTest::gtest_main)
 target_compile_definitions(flock_test_natnet PRIVATE
   FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
 gtest_discover_tests(flock_test_natnet PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+add_executable(flock_test_tello
+  ${_bridges_dir}/tello_state_test.cpp
+  ${_bridges_dir}/tello_rc_mapping_test.cpp
+  ${_bridges_dir}/tello_link_test.cpp
+)
+target_link_libraries(flock_test_tello PRIVATE flock::tello GTest::gtest_main)
+gtest_discover_tests(flock_test_tello PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

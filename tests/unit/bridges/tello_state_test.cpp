@@ -1,0 +1,124 @@
+// Tello state strings: the two real samples of protocols.md, tolerance of unknown keys, and
+// malformed packets counted and dropped.
+
+#include "flock/tello/state.hpp"
+
+#include <gtest/gtest.h>
+
+namespace flock::tello {
+namespace {
+
+constexpr std::string_view kSdk13 =
+    "pitch:1;roll:5;yaw:0;vgx:0;vgy:0;vgz:0;templ:43;temph:46;tof:10;h:0;bat:83;baro:150.12;time:0;"
+    "agx:15.00;agy:-97.00;agz:-988.00;\r\n";
+constexpr std::string_view kSdk20 =
+    "mid:-1;x:0;y:0;z:0;mpry:0,0,0;pitch:3;roll:0;yaw:0;vgx:0;vgy:0;vgz:0;templ:60;temph:63;tof:10;h:0;"
+    "bat:87;baro:-41.28;time:0;agx:-2.00;agy:2.00;agz:-1004.00;\r\n";
+
+TEST(TelloState, Sdk13SampleParsesEveryKey) {
+  const auto sut = parse_state(kSdk13);
+
+  ASSERT_TRUE(sut.has_value()) << sut.error().message;
+  EXPECT_EQ(sut->pitch_deg, 1);
+  EXPECT_EQ(sut->roll_deg, 5);
+  EXPECT_EQ(sut->yaw_deg, 0);
+  EXPECT_EQ(sut->vgx_dm_s, 0);
+  EXPECT_EQ(sut->temp_low_c, 43);
+  EXPECT_EQ(sut->temp_high_c, 46);
+  EXPECT_EQ(sut->tof_cm, 10);
+  EXPECT_EQ(sut->height_cm, 0);
+  EXPECT_EQ(sut->battery_pct, 83);
+  EXPECT_DOUBLE_EQ(*sut->baro_m, 150.12);
+  EXPECT_EQ(sut->motor_time_s, 0);
+  EXPECT_DOUBLE_EQ(*sut->agx_mg, 15.0);
+  EXPECT_DOUBLE_EQ(*sut->agy_mg, -97.0);
+  EXPECT_DOUBLE_EQ(*sut->agz_mg, -988.0);
+  EXPECT_FALSE(sut->mission_pad.has_value());
+  EXPECT_EQ(sut->unknown_keys, 0U);
+}
+
+TEST(TelloState, Sdk20SampleHasTheMissionPadKeys) {
+  const auto sut = parse_state(kSdk20);
+
+  ASSERT_TRUE(sut.has_value()) << sut.error().message;
+  ASSERT_TRUE(sut->mission_pad.has_value());
+  EXPECT_EQ(sut->mission_pad->id, -1);
+  EXPECT_EQ(sut->mission_pad->pitch_roll_yaw_deg, (std::array<int, 3>{0, 0, 0}));
+  EXPECT_EQ(sut->pitch_deg, 3);
+  EXPECT_EQ(sut->battery_pct, 87);
+  EXPECT_DOUBLE_EQ(*sut->baro_m, -41.28);
+  EXPECT_DOUBLE_EQ(*sut->agz_mg, -1004.0);
+}
+
+TEST(TelloState, UnknownKeysAreToleratedAndCounted) {
+  const auto sut = parse_state("pitch:0;roll:0;yaw:-90;h:120;bat:50;newkey:7;other:x,y;\r\n");
+
+  ASSERT_TRUE(sut.has_value()) << sut.error().message;
+  EXPECT_EQ(sut->unknown_keys, 2U);
+  EXPECT_EQ(sut->yaw_deg, -90);
+  EXPECT_DOUBLE_EQ(sut->height_m(), 1.2);
+}
+
+TEST(TelloState, MissingTerminatorIsAccepted) {
+  EXPECT_TRUE(parse_state("pitch:0;roll:0;yaw:0;h:0;bat:1").has_value());
+}
+
+struct MalformedCase {
+  const char* text;
+  StateErrorReason reason;
+};
+
+class TelloStateMalformed : public ::testing::TestWithParam<MalformedCase> {};
+
+TEST_P(TelloStateMalformed, IsRejectedWithItsReason) {
+  const auto sut = parse_state(GetParam().text);
+
+  ASSERT_FALSE(sut.has_value()) << GetParam().text;
+  EXPECT_EQ(sut.error().reason, GetParam().reason) << sut.error().message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, TelloStateMalformed,
+    ::testing::Values(MalformedCase{"", StateErrorReason::empty}, MalformedCase{";;\r\n", StateErrorReason::empty},
+                      MalformedCase{"pitch:1;roll;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
+                      MalformedCase{":1;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
+                      MalformedCase{"pitch:one;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
+                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:5;baro:1.2.3;", StateErrorReason::bad_number},
+                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:5;baro:nan;", StateErrorReason::bad_number},
+                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:;", StateErrorReason::bad_number},
+                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:101;", StateErrorReason::out_of_range},
+                      MalformedCase{"pitch:1;roll:0;yaw:999;h:0;bat:5;", StateErrorReason::out_of_range},
+                      MalformedCase{"pitch:1;pitch:2;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::duplicate_key},
+                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;", StateErrorReason::missing_key},
+                      MalformedCase{"mpry:1,2;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
+                      MalformedCase{"mpry:1,2,3,4;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number}));
+
+TEST(TelloState, OverlongPacketIsRejected) {
+  const std::string text = std::string(kSdk13) + std::string(kMaxStateBytes, 'x');
+
+  const auto sut = parse_state(text);
+
+  ASSERT_FALSE(sut.has_value());
+  EXPECT_EQ(sut.error().reason, StateErrorReason::too_long);
+}
+
+TEST(TelloState, DecoderCountsMalformedAndDropsThem) {
+  StateDecoder sut;
+
+  const auto good = sut.decode(kSdk13);
+  const auto bad = sut.decode("pitch:x;");
+  const auto missing = sut.decode("bat:1;");
+  const auto again = sut.decode(kSdk20);
+
+  EXPECT_TRUE(good.has_value());
+  EXPECT_FALSE(bad.has_value());
+  EXPECT_FALSE(missing.has_value());
+  EXPECT_TRUE(again.has_value());
+  EXPECT_EQ(sut.stats().accepted, 2U);
+  EXPECT_EQ(sut.stats().rejected(StateErrorReason::bad_number), 1U);
+  EXPECT_EQ(sut.stats().rejected(StateErrorReason::missing_key), 1U);
+  EXPECT_EQ(sut.stats().rejected_total(), 2U);
+}
+
+}  // namespace
+}  // namespace flock::tello
