@@ -12,6 +12,8 @@
 #include "flock/core/controller.hpp"
 #include "flock/core/mrf_params.hpp"
 
+#include <Eigen/Core>
+
 #include <expected>
 #include <memory>
 #include <vector>
@@ -35,6 +37,12 @@ class MrfController final : public Controller {
   MrfParams params_;
   std::vector<Vec3> candidates_;
   std::vector<double> candidate_norms_;
+  int padded_count_ = 0;                                  // candidates rounded up to 8
+  Eigen::MatrixX3d padded_candidates_;                    // padded_count_ × 3, pads are zero
+  Eigen::ArrayXd padded_norms_;                           // |u| per padded candidate
+  Eigen::ArrayXd real_mask_;                              // 1 for real candidates, 0 for pads
+  Eigen::ArrayXd input_magnitude_cost_;                   // exp(|u|/k_c) per candidate
+  Eigen::ArrayXXf offset_x_m_, offset_y_m_, offset_z_m_;  // t_p²/2·(u_x − u_y) per axis
 };
 
 }  // namespace flock::core

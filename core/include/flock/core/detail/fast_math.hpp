@@ -7,18 +7,18 @@
 
 namespace flock::core::detail {
 
-/// acos(x) for x in [-1, 1] by Abramowitz & Stegun 4.4.46: |error| ≤ 2e-8 rad. Branch-free, so
-/// Eigen vectorises it; std::acos is scalar and dominated the pair-energy cost.
-template <typename Derived>
-auto fast_acos(const Eigen::ArrayBase<Derived>& x) {
-  using Array = Eigen::Array<typename Derived::Scalar, Derived::RowsAtCompileTime,
-                             Derived::ColsAtCompileTime>;
-  const Array ax = x.abs().min(1.0);
-  const Array poly =
-      ((((((-0.0012624911 * ax + 0.0066700901) * ax - 0.0170881256) * ax + 0.0308918810) * ax -
-          0.0501743046) * ax + 0.0889789874) * ax - 0.2145988016) * ax + 1.5707963050;
-  const Array r = (1.0 - ax).sqrt() * poly;
-  return Array((x < 0.0).select(std::numbers::pi - r, r));
+/// out = acos(x) for x in [-1, 1], by Abramowitz & Stegun 4.4.46 (|error| ≤ 2e-8 rad in exact
+/// arithmetic; float storage adds its own rounding). Branch-free, so Eigen vectorises it, and it
+/// writes into `out` without temporaries; std::acos is scalar and dominated the pair-energy cost.
+/// `x` and `out` must be distinct plain arrays of the same shape.
+template <typename ArrayT>
+void fast_acos(const ArrayT& x, ArrayT& out) {
+  using S = typename ArrayT::Scalar;
+  out = x.abs().min(S(1));
+  out = (S(1) - out).sqrt() *
+        (((((((S(-0.0012624911) * out + S(0.0066700901)) * out - S(0.0170881256)) * out + S(0.0308918810)) * out -
+             S(0.0501743046)) * out + S(0.0889789874)) * out - S(0.2145988016)) * out + S(1.5707963050));
+  out = (x < S(0)).select(S(std::numbers::pi) - out, out);
 }
 
 }  // namespace flock::core::detail
