@@ -28,7 +28,9 @@ bool valid_name(std::string_view s) {
 
 std::unexpected<ConfigError> fail(std::string_view origin, int line, const std::string& what) {
   std::ostringstream m;
-  m << origin << ":" << line << ": " << what;
+  if (line < 0) m << "--set: " << what;
+  else if (line == 0) m << origin << ": " << what;
+  else m << origin << ":" << line << ": " << what;
   return std::unexpected(ConfigError{m.str()});
 }
 
@@ -225,7 +227,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
   }
   auto line_of = [&](const std::string& key) {
     auto it = table.find(key);
-    return it == table.end() ? 0 : it->second.line;
+    return it == table.end() ? 0 : it->second.line;  // -1: it came from --set
   };
   if (p.controller != "mrf" && p.controller != "vasarhelyi")
     return fail(origin, line_of("preset.controller"),
@@ -292,7 +294,19 @@ std::expected<Resolved, ConfigError> resolve(const std::string& name_or_path, co
 
 }  // namespace
 
-std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario) {
+std::expected<void, ConfigError> add_override(ConfigTable& table, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  const auto key = trim(assignment.substr(0, eq == std::string_view::npos ? 0 : eq));
+  const auto dot = key.find('.');
+  if (eq == std::string_view::npos || dot == std::string_view::npos || !valid_name(key.substr(0, dot)) ||
+      !valid_name(key.substr(dot + 1)) || trim(assignment.substr(eq + 1)).empty())
+    return std::unexpected(ConfigError{"--set '" + std::string(assignment) + "': expected section.key=value"});
+  table[std::string(key)] = ConfigEntry{std::string(trim(assignment.substr(eq + 1))), -1};
+  return {};
+}
+
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario,
+                                               const ConfigTable& overrides) {
   auto preset = resolve(name_or_path, preset_dir(), "preset");
   if (!preset) return std::unexpected(preset.error());
   auto table = read_config_file(preset->path);
@@ -308,6 +322,7 @@ std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, 
       (*table)[key] = entry;
     }
   }
+  for (const auto& [key, entry] : overrides) (*table)[key] = entry;
   return preset_from_table(*table, preset->name, preset->path);
 }
 

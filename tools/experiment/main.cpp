@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     sub->add_option("--record-every", args.record_every, "Record one control step in N")->check(CLI::Range(1, 1000));
     sub->add_flag("--plot", args.plot, "Also write PNG figures (needs python3-matplotlib)");
     sub->add_flag("!--no-timing", args.timing, "Do not time controller steps (summary byte-stable)");
+    sub->add_option("--set", args.sets, "Override a preset value: section.key=value (repeatable)");
   };
   auto* run = app.add_subcommand("run", "Fly one seeded run of one controller");
   add_common(run);
@@ -35,6 +36,15 @@ int main(int argc, char** argv) {
   cmp->add_option("--seeds", seeds, "Number of seeds (1..N)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmp->add_option("--first-seed", seed, "First seed")->capture_default_str();
   cmp->add_option("--controllers", controllers, "Comma-separated controllers")->capture_default_str();
+  int budget = 24;
+  auto* tune = app.add_subcommand("tune", "Random-search one controller's parameters (same budget/objective for all)");
+  add_common(tune);
+  tune->add_option("--controller", controller, "mrf | vasarhelyi")
+      ->check(CLI::IsMember({"mrf", "vasarhelyi"}))->capture_default_str();
+  tune->add_option("--budget", budget, "Parameter sets to try (trial 0 = the preset)")->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  tune->add_option("--seeds", seeds, "Seeds per parameter set")->check(CLI::Range(1, 1000));
+  tune->add_option("--first-seed", seed, "First tuning seed (keep them apart from evaluation seeds)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,5 +54,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (run->parsed()) return flock::experiment::run_command(args, controller, seed);
+  if (tune->parsed()) return flock::experiment::tune_command(args, controller, budget, seeds, seed);
   return flock::experiment::compare_command(args, seeds, seed, controllers);
 }

@@ -12,13 +12,24 @@
 namespace flock::experiment {
 namespace {
 
-std::expected<config::Preset, std::string> load(const CommonArgs& a) {
-  auto p = config::load_preset(a.preset, a.scenario);
+}  // namespace
+
+std::expected<config::Preset, std::string> load_with_overrides(const CommonArgs& a,
+                                                               const config::ConfigTable& extra) {
+  config::ConfigTable overrides;
+  for (const auto& s : a.sets)
+    if (auto ok = config::add_override(overrides, s); !ok) return std::unexpected(ok.error().message);
+  for (const auto& [k, v] : extra) overrides[k] = v;
+  auto p = config::load_preset(a.preset, a.scenario, overrides);
   if (!p) return std::unexpected(p.error().message);
   if (a.vehicles > 0) p->scenario.vehicles = a.vehicles;
   if (a.duration_s > 0) p->scenario.duration_s = a.duration_s;
   return *p;
 }
+
+namespace {
+
+std::expected<config::Preset, std::string> load(const CommonArgs& a) { return load_with_overrides(a, {}); }
 
 bool write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);

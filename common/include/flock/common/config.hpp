@@ -26,7 +26,7 @@ struct ConfigError {
 
 struct ConfigEntry {
   std::string value;
-  int line = 0;
+  int line = 0;  ///< 1-based; -1 for a --set override
 };
 using ConfigTable = std::map<std::string, ConfigEntry, std::less<>>;
 
@@ -72,7 +72,12 @@ std::string preset_dir();
 std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path);
 /// The preset, then the scenario file config/scenarios/SCENARIO.conf (or a path) on top of it; a
 /// scenario file may only set scenario.* and path.* keys. Empty `scenario`: the preset's own.
-std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario);
+/// `overrides` ("section.key" → value, e.g. from --set flags) are applied last.
+std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario,
+                                               const ConfigTable& overrides = {});
+
+/// Parses "section.key=value" (a --set flag) into `table`; the error names the bad text.
+std::expected<void, ConfigError> add_override(ConfigTable& table, std::string_view assignment);
 
 /// Directory holding the shipped scenarios: $FLOCK_SCENARIO_DIR, else config/scenarios.
 std::string scenario_dir();

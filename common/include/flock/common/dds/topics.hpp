@@ -8,6 +8,7 @@
 #include <flock/msg/flock_msgsPubSubTypes.h>
 
 #include <optional>
+#include <string>
 
 namespace flock::dds {
 
@@ -52,5 +53,17 @@ struct EndpointOptions {
   /// transport allows. A filter Fast DDS refuses falls back to the plain topic with a warning.
   std::optional<std::string> content_filter;
 };
+
+inline EndpointOptions with_deadline(double deadline_s) {
+  EndpointOptions o;
+  o.deadline_s = deadline_s;
+  return o;
+}
+inline EndpointOptions with_deadline_and_filter(double deadline_s, std::string filter) {
+  EndpointOptions o;
+  o.deadline_s = deadline_s;
+  o.content_filter = std::move(filter);
+  return o;
+}
 
 }  // namespace flock::dds

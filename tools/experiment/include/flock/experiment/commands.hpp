@@ -2,7 +2,11 @@
 // The flock-experiment subcommands. Each returns a process exit code: 0 ok, 1 run failure,
 // 2 bad input (unknown preset, bad config, unreadable file), with the message on stderr.
 
+#include "flock/common/config.hpp"
+
+#include <expected>
 #include <string>
+#include <vector>
 
 namespace flock::experiment {
 
@@ -15,9 +19,17 @@ struct CommonArgs {
   bool plot = false;
   bool timing = true;
   int record_every = 1;
+  std::vector<std::string> sets;  ///< --set section.key=value overrides
 };
 
+/// The preset and scenario of `args`, with its --set overrides and then `extra` on top.
+std::expected<config::Preset, std::string> load_with_overrides(const CommonArgs& args,
+                                                               const config::ConfigTable& extra);
+
 int run_command(const CommonArgs& args, const std::string& controller, unsigned seed);
+/// Random search over the controller's documented search space (see tune.cpp); every controller
+/// gets the same budget, seeds and objective. Writes DIR/tune.json and DIR/best.conf.
+int tune_command(const CommonArgs& args, const std::string& controller, int budget, int seeds, unsigned first_seed);
 int compare_command(const CommonArgs& args, int seeds, unsigned first_seed, const std::string& controllers);
 
 }  // namespace flock::experiment
