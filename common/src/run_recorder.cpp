@@ -112,7 +112,7 @@ RunSummary RunRecorder::summarize() const {
   }
 
   // Effort over every follower sample; path length per follower, then the mean.
-  double e_sum = 0, e_sq = 0;
+  double e_mean = 0, e_m2 = 0;  // Welford: no cancellation in the variance
   long e_count = 0;
   std::map<int, double> path_m;
   std::map<int, core::Vec3> last_pos;
@@ -120,9 +120,10 @@ RunSummary RunRecorder::summarize() const {
     for (const auto& v : frame) {
       if (v.state.role == core::Role::kLeader) continue;
       const double u = v.state.last_input_mps2.norm();
-      e_sum += u;
-      e_sq += u * u;
       ++e_count;
+      const double delta = u - e_mean;
+      e_mean += delta / static_cast<double>(e_count);
+      e_m2 += delta * (u - e_mean);
       auto it = last_pos.find(v.state.id);
       if (it != last_pos.end()) path_m[v.state.id] += (v.state.position_m - it->second).norm();
       else path_m[v.state.id] = 0.0;
@@ -130,8 +131,8 @@ RunSummary RunRecorder::summarize() const {
     }
   }
   if (e_count > 0) {
-    s.effort_mean_mps2 = e_sum / e_count;
-    s.effort_std_mps2 = std::sqrt(std::max(0.0, e_sq / e_count - s.effort_mean_mps2 * s.effort_mean_mps2));
+    s.effort_mean_mps2 = e_mean;
+    s.effort_std_mps2 = std::sqrt(e_m2 / static_cast<double>(e_count));
   }
   if (!path_m.empty()) {
     double total = 0;

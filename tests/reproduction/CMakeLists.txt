@@ -1,0 +1,11 @@
+# The paper's simulation claims, checked on a 10-seed comparison (a few seconds).
+find_program(FLOCK_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FLOCK_PYTHON3)
+  find_program(FLOCK_PYTHON3 python3 REQUIRED)
+endif()
+set(out ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME paper_claims_tuned
+         COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-sim --preset paper-tuned --seeds 10 --out '${out}/tuned' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_claims.py' '${out}/tuned/comparison.json'")
+add_test(NAME paper_literal_stalls
+         COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-sim --preset paper-literal --seeds 10 --controllers mrf --out '${out}/literal' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_literal_stall.py' '${out}/literal/comparison.json'")
+set_tests_properties(paper_claims_tuned paper_literal_stalls PROPERTIES LABELS reproduction TIMEOUT 300)

@@ -1,0 +1,178 @@
+// MrfController behaviour: feasibility, braking, screening sign, convergence, smoothing and
+// clamping, validation. Expected values are worked out by hand in each test's comment.
+#include "flock/core/mrf_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace flock::core {
+namespace {
+
+VehicleState at(int id, Vec3 p, Vec3 v = Vec3::Zero(), Vec3 u_last = Vec3::Zero()) {
+  VehicleState s;
+  s.id = id;
+  s.position_m = p;
+  s.velocity_mps = v;
+  s.last_input_mps2 = u_last;
+  return s;
+}
+
+MrfController make(MrfParams p = {}) { return MrfController::create(p).value(); }
+
+TEST(MrfController, FeasibilityRuleKeepsOnlyCandidatesWithinVmax) {
+  // v = (0.35, 0) = v_max, t_p = 0.15. Predicted speed |v + 0.15·u|: the zero input stays at
+  // 0.35 (allowed); directions with sin θ > 0 or the ±y directions exceed it; the two directions
+  // with sin θ = −0.866 give 0.1225 − 0.0909u + 0.0225u² ≤ 0.1225 for u ≤ 4.04 → allowed.
+  // 1 + 2 directions × 5 magnitudes = 11.
+  const auto sut = make();
+  const auto out = sut.step(at(2, Vec3::Zero(), Vec3(0.35, 0, 0)), {}, std::nullopt, 0.05);
+  EXPECT_EQ(out.candidate_count, 31);
+  EXPECT_EQ(out.feasible_count, 11);
+  EXPECT_FALSE(out.braking);
+}
+
+TEST(MrfController, BrakesWithTheSlowestCandidateWhenNoneIsFeasible) {
+  // v = (1, 0) > v_max: every prediction is faster than 0.35. The slowest is u_max along
+  // (−0.866, ∓0.5): v' = (0.90907, ∓0.0525). u* = α·u = 0.8·0.7·(−0.866, ∓0.5).
+  const auto sut = make();
+  const auto out = sut.step(at(2, Vec3::Zero(), Vec3(1.0, 0, 0)), {}, std::nullopt, 0.05);
+  EXPECT_TRUE(out.braking);
+  EXPECT_EQ(out.feasible_count, 1);
+  EXPECT_NEAR(out.input_mps2.x(), -0.8 * 0.7 * std::sqrt(3.0) / 2, 1e-9);
+  EXPECT_NEAR(std::abs(out.input_mps2.y()), 0.8 * 0.7 * 0.5, 1e-9);
+  EXPECT_LE(out.velocity_cmd_mps.norm(), 0.35 + 1e-12);  // the command itself is clamped
+}
+
+TEST(MrfController, ScreeningMovesAwayFromANeighbourPredictedToCollide) {
+  // Neighbour 0.3 m away along +y, both at rest, t_p = 0.6: u_max toward it predicts
+  // 0.3 − 0.126 = 0.174 m < 2·r_coll = 0.24 m (refused); moving away lowers Ψ_a toward its
+  // minimum at d_t = 0.5165 m. With the paper's printed "+ΣQΨ_a" the choice would be toward it.
+  MrfParams p;
+  p.horizon_s = 0.6;
+  const auto sut = make(p);
+  const std::vector<VehicleState> nb{at(3, Vec3(0, 0.3, 0))};
+  const auto out = sut.step(at(2, Vec3::Zero()), nb, std::nullopt, 0.05);
+  EXPECT_LT(out.input_mps2.y(), -1e-6);
+}
+
+TEST(MrfController, ScreeningMovesTowardADistantNeighbour) {
+  // The same at 1.5 m: beyond d_t the attraction slope is dΨ_a/dd ≈ 1.93 /m, so Δu toward it
+  // (0.025 m closer over 0.6 s) gains ≈ 0.049 against an input cost of e^(0.02) − 1 ≈ 0.020.
+  // The velocity cost toward a missing leader (v_l = 0) is flattened (k_v = 100 m/s) so that
+  // only the pair term and the input cost compete; the input must point toward it (+y).
+  MrfParams p;
+  p.horizon_s = 0.6;
+  p.velocity_scale_mps = 100.0;
+  const auto sut = make(p);
+  const std::vector<VehicleState> nb{at(3, Vec3(0, 1.5, 0))};
+  const auto out = sut.step(at(2, Vec3::Zero()), nb, std::nullopt, 0.05);
+  EXPECT_GT(out.input_mps2.y(), 1e-6);
+}
+
+TEST(MrfController, NeverChoosesAPredictedCollisionWithTheLeader) {
+  // Leader 0.25 m ahead along +y, both at rest. Any input with a +y component of 0.7 over 0.6 s
+  // closes to < 0.24 m; the chosen one must keep the predicted gap ≥ 2·r_coll.
+  MrfParams p;
+  p.horizon_s = 0.6;
+  const auto sut = make(p);
+  VehicleState leader = at(1, Vec3(0, 0.25, 0));
+  leader.role = Role::kLeader;
+  const auto out = sut.step(at(2, Vec3::Zero()), {}, leader, 0.05);
+  const auto& u = sut.candidates()[static_cast<std::size_t>(out.chosen_index)];
+  const Vec3 predicted = 0.5 * 0.36 * u;
+  EXPECT_GE((predicted - leader.position_m).norm(), 0.24);
+}
+
+TEST(MrfController, ConvergesBeforeTheCapAndStopsAtTheCap) {
+  const std::vector<VehicleState> nb{at(3, Vec3(0.6, 0.1, 0), Vec3(0.2, 0, 0)),
+                                     at(4, Vec3(-0.3, 0.7, 0), Vec3(0.19, 0.03, 0))};
+  const VehicleState self = at(2, Vec3::Zero(), Vec3(0.18, 0.02, 0));
+  MrfParams p;
+  p.horizon_s = 0.6;
+  const auto converged = make(p).step(self, nb, std::nullopt, 0.05);
+  EXPECT_TRUE(converged.converged);
+  EXPECT_LT(converged.iterations, p.max_iterations);
+  p.max_iterations = 2;
+  p.convergence_epsilon = 1e-14;
+  const auto capped = make(p).step(self, nb, std::nullopt, 0.05);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_EQ(capped.iterations, 2);
+}
+
+TEST(MrfController, SmoothsTheChosenInputWithThePreviousOne) {
+  // Alone, at rest, no leader: every non-zero input costs more, so u = 0 is chosen.
+  // u* = (1 − α)·u_last + α·0 = 0.2·(0.5, 0) = (0.1, 0); v* = 0 + 0.1·0.05 = (0.005, 0).
+  const auto sut = make();
+  const auto out = sut.step(at(2, Vec3::Zero(), Vec3::Zero(), Vec3(0.5, 0, 0)), {}, std::nullopt, 0.05);
+  EXPECT_EQ(out.chosen_index, 0);
+  EXPECT_NEAR(out.input_mps2.x(), 0.1, 1e-12);
+  EXPECT_NEAR(out.velocity_cmd_mps.x(), 0.005, 1e-12);
+}
+
+TEST(MrfController, ClampsInputToUmaxAndCommandToVmax) {
+  // u_last = (10, 0) → u* = 0.2·10 = 2 m/s² → clamped to 0.7. v = (0.35, 0) → v* = 0.385 →
+  // clamped to 0.35.
+  const auto sut = make();
+  const auto out = sut.step(at(2, Vec3::Zero(), Vec3(0.35, 0, 0), Vec3(10, 0, 0)), {}, std::nullopt, 0.05);
+  EXPECT_NEAR(out.input_mps2.norm(), 0.7, 1e-12);
+  EXPECT_NEAR(out.velocity_cmd_mps.norm(), 0.35, 1e-12);
+}
+
+TEST(MrfController, NonFiniteStateGivesAnInvalidHoverOutput) {
+  const auto sut = make();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto out = sut.step(at(2, Vec3(nan, 0, 0)), {}, std::nullopt, 0.05);
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.velocity_cmd_mps, Vec3::Zero());
+  // A non-finite neighbour is ignored, not propagated.
+  const std::vector<VehicleState> nb{at(3, Vec3(nan, 0, 0))};
+  const auto ok = sut.step(at(2, Vec3::Zero()), nb, std::nullopt, 0.05);
+  EXPECT_TRUE(ok.valid);
+  EXPECT_TRUE(ok.velocity_cmd_mps.allFinite());
+}
+
+TEST(MrfController, MirrorTiesGoToTheLowerIndex) {
+  // Leader far ahead on the +x axis flying +x; self at rest at the origin. The problem is
+  // symmetric about the x axis, so direction j = 1 (θ = π/3, +y side) and j = 2 (θ = 2π/3, −y
+  // side) of one magnitude tie; the lower index, j = 1, must win: index ≡ 1 (mod 6), u_y > 0.
+  MrfParams p;
+  p.horizon_s = 0.6;
+  const auto sut = make(p);
+  VehicleState leader = at(1, Vec3(5, 0, 0), Vec3(0.3, 0, 0));
+  leader.role = Role::kLeader;
+  const auto out = sut.step(at(2, Vec3::Zero()), {}, leader, 0.05);
+  ASSERT_GT(out.chosen_index, 0);
+  EXPECT_EQ((out.chosen_index - 1) % 6, 0);
+  EXPECT_GT(out.input_mps2.y(), 0.0);
+  EXPECT_GT(out.input_mps2.x(), 0.0);
+}
+
+TEST(MrfController, AloneAtRestKeepsStill) {
+  // No neighbour, no leader, no previous input: every non-zero input only adds cost.
+  const auto sut = make();
+  const auto out = sut.step(at(2, Vec3::Zero()), {}, std::nullopt, 0.05);
+  EXPECT_EQ(out.chosen_index, 0);
+  EXPECT_EQ(out.velocity_cmd_mps, Vec3::Zero());
+}
+
+TEST(MrfParams, ValidationNamesTheField) {
+  MrfParams p;
+  p.repulsion_range_m = 2.0;  // a·k_r = 16 > b·k_a = 15: Ψ_a has no minimum
+  auto r = MrfController::create(p);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().field, "repulsion_range_m");
+  p = {};
+  p.smoothing = 1.5;
+  r = MrfController::create(p);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().field, "smoothing");
+  EXPECT_NE(r.error().message.find("1.5"), std::string::npos);
+  p = {};
+  p.dimension = 4;
+  EXPECT_EQ(MrfController::create(p).error().field, "dimension");
+}
+
+}  // namespace
+}  // namespace flock::core

@@ -1,0 +1,100 @@
+// RunRecorder summaries on hand-made flights, and determinism of the in-process runner.
+#include "flock/common/run_recorder.hpp"
+#include "flock/experiment/experiment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace flock {
+namespace {
+
+using core::Vec3;
+
+common::RecordedVehicle veh(int id, Vec3 p, Vec3 v, Vec3 u, std::vector<int> nb, bool leader = false) {
+  common::RecordedVehicle r;
+  r.state.id = id;
+  r.state.role = leader ? core::Role::kLeader : core::Role::kFollower;
+  r.state.position_m = p;
+  r.state.velocity_mps = v;
+  r.state.last_input_mps2 = u;
+  r.neighbour_ids = std::move(nb);
+  return r;
+}
+
+TEST(RunRecorder, FormationEffortAndPathLengthByHand) {
+  // Two vehicles 0.5 m apart (d_t 0.5): aligned from t = 2 s on, misaligned before.
+  // dt = 1 s, 10 steps. Formation: order ≥ 0.95 and d_max ≤ 0.75 held for 5 s → first at t = 2.
+  // Follower |u| = 0.3 every step → effort mean 0.3, std 0. Follower moves 0.1 m per step → 0.9 m.
+  common::RunRecorder sut({"mrf", "p", "s", 1, 1.0, 0.5, 0.12});
+  for (int k = 0; k < 10; ++k) {
+    const Vec3 vf = k < 2 ? Vec3(0, 0.1, 0) : Vec3(0.1, 0, 0);
+    sut.record(k, {veh(1, Vec3(0.1 * k, 0, 0), Vec3(0.1, 0, 0), Vec3::Zero(), {}, true),
+                   veh(2, Vec3(0.1 * k, 0.5, 0), vf, Vec3(0.3, 0, 0), {1})});
+  }
+  const auto s = sut.summarize();
+  ASSERT_TRUE(s.formation_time_s.has_value());
+  EXPECT_DOUBLE_EQ(*s.formation_time_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.order_mean, 1.0);
+  EXPECT_NEAR(s.d_avg_mean_m, 0.5, 1e-12);
+  EXPECT_NEAR(s.distance_error_m, 0.0, 1e-12);
+  EXPECT_NEAR(s.effort_mean_mps2, 0.3, 1e-12);
+  EXPECT_NEAR(s.effort_std_mps2, 0.0, 1e-9);
+  EXPECT_NEAR(s.path_length_mean_m, 0.9, 1e-12);
+  EXPECT_EQ(s.unsafe_steps, 0);
+  EXPECT_EQ(s.vehicles, 2);
+}
+
+TEST(RunRecorder, NeverFormedIsNullAndUnsafeStepsCount) {
+  common::RunRecorder sut({"mrf", "p", "s", 1, 1.0, 0.5, 0.12});
+  for (int k = 0; k < 4; ++k)
+    sut.record(k, {veh(1, Vec3::Zero(), Vec3(0.1, 0, 0), Vec3::Zero(), {}, true),
+                   veh(2, Vec3(0.2, 0, 0), Vec3(-0.1, 0, 0), Vec3::Zero(), {1})});
+  const auto s = sut.summarize();
+  EXPECT_FALSE(s.formation_time_s.has_value());
+  EXPECT_EQ(s.unsafe_steps, 4);  // 0.2 m < 2·0.12 m
+  EXPECT_NEAR(s.d_min_m, 0.2, 1e-12);
+  EXPECT_NE(common::summary_to_json(s).find("\"formation_time_s\": null"), std::string::npos);
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Experiment, SameSeedGivesTheSameSummaryByteForByte) {
+  auto preset = config::load_preset("paper-tuned", "paper-sim").value();
+  preset.scenario.duration_s = 20;
+  const auto dir = std::filesystem::temp_directory_path() / "flock-determinism";
+  std::filesystem::remove_all(dir);
+  auto write = [&](unsigned seed, const std::string& name) {
+    auto rec = experiment::run(preset, {"mrf", seed, false, 1});
+    EXPECT_TRUE(rec.has_value());
+    EXPECT_TRUE(rec->write((dir / name).string(), false).has_value());
+  };
+  write(3, "a");
+  write(3, "b");
+  write(4, "c");
+  EXPECT_EQ(slurp(dir / "a" / "summary.json"), slurp(dir / "b" / "summary.json"));
+  EXPECT_EQ(slurp(dir / "a" / "timeseries.csv"), slurp(dir / "b" / "timeseries.csv"));
+  EXPECT_NE(slurp(dir / "a" / "summary.json"), slurp(dir / "c" / "summary.json"));  // the seed matters
+  EXPECT_NE(slurp(dir / "a" / "summary.json").find("\"step_time_us_median\": null"), std::string::npos);
+}
+
+TEST(Experiment, StartPositionsKeepTheMinimumSpacing) {
+  auto preset = config::load_preset("paper-tuned", "paper-sim").value();
+  const auto pos = experiment::start_positions(preset, 11).value();
+  ASSERT_EQ(pos.size(), 7u);
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    for (std::size_t j = i + 1; j < pos.size(); ++j)
+      EXPECT_GE((pos[i] - pos[j]).norm(), preset.scenario.init_min_spacing_m);
+  preset.scenario.init_box_m = 0.5;
+  EXPECT_FALSE(experiment::start_positions(preset, 11).has_value());
+}
+
+}  // namespace
+}  // namespace flock
