@@ -24,3 +24,13 @@ add_executable(flock_test_tello
 )
 target_link_libraries(flock_test_tello PRIVATE flock::tello GTest::gtest_main)
 gtest_discover_tests(flock_test_tello PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# Loopback UDP tests (no DDS, 127.0.0.0/8 only): label `integration`.
+add_executable(flock_test_bridges_loopback
+  ${_bridges_dir}/natnet_client_loopback_test.cpp
+  ${_bridges_dir}/tello_driver_loopback_test.cpp
+)
+target_link_libraries(flock_test_bridges_loopback PRIVATE flock::natnet_client flock::tello_udp GTest::gtest_main)
+target_compile_definitions(flock_test_bridges_loopback PRIVATE
+  FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
+gtest_discover_tests(flock_test_bridges_loopback PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,56 @@
+#include "flock/tello/drone_map.hpp"
+
+#include <array>
+#include <charconv>
+
+namespace flock::tello {
+namespace {
+
+std::optional<long> parse_long(std::string_view s) {
+  long v = 0;
+  const char* end = s.data() + s.size();
+  const auto r = std::from_chars(s.data(), end, v);
+  if (s.empty() || r.ec != std::errc{} || r.ptr != end) return std::nullopt;
+  return v;
+}
+
+bool is_dotted_quad(std::string_view s) {
+  int parts = 0;
+  while (true) {
+    const auto dot = s.find('.');
+    const auto part = s.substr(0, dot);
+    const auto v = parse_long(part);
+    if (!v || *v < 0 || *v > 255 || part.size() > 3) return false;
+    ++parts;
+    if (dot == std::string_view::npos) break;
+    s.remove_prefix(dot + 1);
+  }
+  return parts == 4;
+}
+
+}  // namespace
+
+std::expected<DroneAddress, std::string> parse_drone_mapping(std::string_view text) {
+  const auto bad = [&](std::string_view why) {
+    return std::unexpected("--drone '" + std::string(text) + "': " + std::string(why) +
+                           " (expected VEHICLE_ID=IPV4[:PORT], e.g. 2=192.168.10.1)");
+  };
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos) return bad("no '='");
+  const auto vehicle = parse_long(text.substr(0, eq));
+  if (!vehicle || *vehicle < 1 || *vehicle > 65535) return bad("vehicle id must be 1..65535");
+  std::string_view address = text.substr(eq + 1);
+  DroneAddress out;
+  out.vehicle_id = static_cast<int>(*vehicle);
+  if (const auto colon = address.find(':'); colon != std::string_view::npos) {
+    const auto port = parse_long(address.substr(colon + 1));
+    if (!port || *port < 1 || *port > 65535) return bad("port must be 1..65535");
+    out.port = static_cast<std::uint16_t>(*port);
+    address = address.substr(0, colon);
+  }
+  if (!is_dotted_quad(address)) return bad("not an IPv4 address");
+  out.ip = std::string(address);
+  return out;
+}
+
+}  // namespace flock::tello

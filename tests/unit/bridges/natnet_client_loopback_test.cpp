@@ -1,0 +1,195 @@
+// NatNetClient against a fake Motive on loopback: CONNECT, SERVERINFO, frames in unicast and
+// multicast, KEEPALIVE, and datagrams from a foreign address dropped. Real packets as payloads.
+
+#include "flock/natnet/natnet_client.hpp"
+#include "natnet_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+namespace flock::natnet {
+namespace {
+
+constexpr std::uint32_t kLoopback = 0x7F000001;
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+std::uint16_t message_id(std::span<const std::byte> d) {
+  return static_cast<std::uint16_t>(std::to_integer<unsigned>(d[0]) | (std::to_integer<unsigned>(d[1]) << 8U));
+}
+
+/// Fake Motive command port on 127.0.0.1.
+class FakeMotive {
+ public:
+  FakeMotive() : sock_(udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value()) {}
+
+  /// Receives everything pending; answers CONNECT with the real SERVERINFO.
+  void pump() {
+    std::vector<std::byte> buf(kReceiveBufferBytes);
+    while (true) {
+      auto got = sock_.receive(buf, 0).value();
+      if (!got) return;
+      const std::span<const std::byte> d(buf.data(), got->bytes);
+      received_ids.push_back(message_id(d));
+      client = got->from;
+      if (message_id(d) == 0) {
+        connect_bytes = got->bytes;
+        if (answer_connect) (void)sock_.send_to(test::read_file("serverinfo_packet_v3.bin"), got->from);
+      }
+    }
+  }
+  void send_frame() { (void)sock_.send_to(test::read_file("mocapframe_packet_v3.bin"), client); }
+  [[nodiscard]] std::uint16_t port() const { return sock_.local_endpoint().port; }
+  [[nodiscard]] std::size_t count(std::uint16_t id) const {
+    return static_cast<std::size_t>(std::count(received_ids.begin(), received_ids.end(), id));
+  }
+
+  bool answer_connect = true;
+  std::vector<std::uint16_t> received_ids;
+  std::size_t connect_bytes = 0;
+  udp::Endpoint client;
+
+ private:
+  udp::UdpSocket sock_;
+};
+
+NatNetClientConfig unicast_config(std::uint16_t server_port) {
+  NatNetClientConfig c;
+  c.server_ip = "127.0.0.1";
+  c.local_ip = "127.0.0.1";
+  c.command_port = server_port;
+  c.unicast = true;
+  c.connect_retry_s = 0.05;
+  c.keepalive_period_s = 0.05;
+  return c;
+}
+
+TEST(NatNetClientLoopback, UnicastConnectsReadsServerInfoThenFrames) {
+  FakeMotive motive;
+  auto sut = NatNetClient::create(unicast_config(motive.port())).value();
+  std::vector<FrameOfData> frames;
+  const double start = now_s();
+
+  while (now_s() - start < 2.0 && frames.size() < 3) {
+    auto polled = sut.poll(now_s(), 5).value();
+    for (auto& f : polled.frames) frames.push_back(std::move(f));
+    motive.pump();
+    if (sut.server_info()) motive.send_frame();
+  }
+
+  EXPECT_EQ(motive.connect_bytes, 268U);
+  ASSERT_TRUE(sut.server_info().has_value());
+  EXPECT_EQ(sut.decoder().version(), (Version{3, 0, 0, 0}));
+  ASSERT_GE(frames.size(), 3U);
+  EXPECT_EQ(frames[0].frame_number, 162734);
+  EXPECT_EQ(frames[0].rigid_bodies.at(0).id, 2);
+  EXPECT_EQ(sut.decoder().stats().rejected_total(), 0U);
+}
+
+TEST(NatNetClientLoopback, UnicastSendsKeepAlivesAfterConnecting) {
+  FakeMotive motive;
+  auto sut = NatNetClient::create(unicast_config(motive.port())).value();
+  const double start = now_s();
+
+  while (now_s() - start < 0.5) {
+    (void)sut.poll(now_s(), 5).value();
+    motive.pump();
+  }
+
+  EXPECT_EQ(motive.count(0), 1U) << "one CONNECT once SERVERINFO came back";
+  EXPECT_GE(motive.count(10), 5U) << "KEEPALIVE every 50 ms for 0.5 s";
+}
+
+TEST(NatNetClientLoopback, ConnectIsRetriedWhileTheServerIsSilent) {
+  FakeMotive motive;
+  motive.answer_connect = false;
+  auto sut = NatNetClient::create(unicast_config(motive.port())).value();
+  const double start = now_s();
+
+  while (now_s() - start < 0.3) {
+    (void)sut.poll(now_s(), 5).value();
+    motive.pump();
+  }
+
+  EXPECT_GE(motive.count(0), 4U);
+  EXPECT_EQ(motive.count(10), 0U) << "no KEEPALIVE before SERVERINFO";
+  EXPECT_FALSE(sut.server_info().has_value());
+}
+
+TEST(NatNetClientLoopback, DatagramsFromAForeignAddressAreDropped) {
+  FakeMotive motive;
+  auto sut = NatNetClient::create(unicast_config(motive.port())).value();
+  auto stranger = udp::UdpSocket::open(udp::Endpoint{0x7F000005, 0}).value();
+  std::size_t frames = 0;
+  const double start = now_s();
+
+  while (now_s() - start < 0.5) {
+    auto polled = sut.poll(now_s(), 5).value();
+    frames += polled.frames.size();
+    motive.pump();
+    if (motive.client.port != 0) {
+      (void)stranger.send_to(test::read_file("serverinfo_packet_v3.bin"), motive.client);
+      (void)stranger.send_to(test::read_file("mocapframe_packet_v3.bin"), motive.client);
+    }
+  }
+
+  EXPECT_EQ(frames, 0U) << "the fake Motive never sent a frame";
+  EXPECT_GT(sut.stats().foreign_datagrams, 0U);
+}
+
+TEST(NatNetClientLoopback, VersionOverrideParsesFramesWithoutServerInfo) {
+  FakeMotive motive;
+  motive.answer_connect = false;
+  auto config = unicast_config(motive.port());
+  config.version_override = Version{3, 0, 0, 0};
+  auto sut = NatNetClient::create(config).value();
+  std::size_t frames = 0;
+  const double start = now_s();
+
+  while (now_s() - start < 1.0 && frames == 0) {
+    frames += sut.poll(now_s(), 5).value().frames.size();
+    motive.pump();
+    if (motive.client.port != 0) motive.send_frame();
+  }
+
+  EXPECT_GE(frames, 1U);
+}
+
+TEST(NatNetClientLoopback, MulticastFramesArriveOnTheJoinedGroup) {
+  // A free port for the data stream.
+  std::uint16_t data_port = 0;
+  {
+    auto probe = udp::UdpSocket::open(udp::Endpoint{0, 0}).value();
+    data_port = probe.local_endpoint().port;
+  }
+  FakeMotive motive;
+  NatNetClientConfig config = unicast_config(motive.port());
+  config.unicast = false;
+  config.data_port = data_port;
+  auto created = NatNetClient::create(config);
+  if (!created && created.error().code == udp::SocketErrorCode::join) {
+    GTEST_SKIP() << "no multicast on loopback here: " << created.error().message;
+  }
+  ASSERT_TRUE(created.has_value()) << created.error().message;
+  auto sender = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
+  ASSERT_TRUE(sender.set_multicast_sender(kLoopback, true).has_value());
+  const udp::Endpoint group{udp::parse_ipv4("239.255.42.99").value(), data_port};
+  std::size_t frames = 0;
+  const double start = now_s();
+
+  while (now_s() - start < 1.0 && frames < 2) {
+    frames += created->poll(now_s(), 5).value().frames.size();
+    motive.pump();
+    // Multicast frames come from the server's address (127.0.0.1 here), like Motive's port 1511.
+    if (created->server_info()) (void)sender.send_to(test::read_file("mocapframe_packet_v3.bin"), group);
+  }
+
+  EXPECT_GE(frames, 2U);
+}
+
+}  // namespace
+}  // namespace flock::natnet

@@ -1,0 +1,341 @@
+// TelloDriver against fake Tellos on loopback addresses (127.0.0.2, 127.0.0.3, same port):
+// handshake order, takeoff/land waiting for ok, rc values for yaw 0/90/180 and the speed scale,
+// the watchdog, keep-alive during a hold, error replies, and two drones kept apart.
+
+#include "flock/tello/tello_driver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <numbers>
+
+namespace flock::tello {
+namespace {
+
+constexpr std::uint32_t kDriverIp = 0x7F000001;
+constexpr std::uint32_t kDroneA = 0x7F000002;
+constexpr std::uint32_t kDroneB = 0x7F000003;
+constexpr std::string_view kStateBat83 =
+    "pitch:1;roll:5;yaw:0;vgx:0;vgy:0;vgz:0;templ:43;temph:46;tof:10;h:0;bat:83;baro:150.12;time:0;"
+    "agx:15.00;agy:-97.00;agz:-988.00;\r\n";
+constexpr std::string_view kStateBat87 =
+    "mid:-1;x:0;y:0;z:0;mpry:0,0,0;pitch:3;roll:0;yaw:0;vgx:0;vgy:0;vgz:0;templ:60;temph:63;tof:10;h:0;"
+    "bat:87;baro:-41.28;time:0;agx:-2.00;agy:2.00;agz:-1004.00;\r\n";
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+struct Heard {
+  double time_s;
+  std::string text;
+};
+
+/// A fake Tello bound to ip:port. Replies "ok" after reply_delay_s unless `replies` says
+/// otherwise (an empty reply means silence); never replies to rc.
+class FakeTello {
+ public:
+  FakeTello(std::uint32_t ip, std::uint16_t port) : sock_(udp::UdpSocket::open(udp::Endpoint{ip, port}).value()) {}
+
+  void pump(double now) {
+    std::vector<std::byte> buf(2048);
+    while (true) {
+      auto got = sock_.receive(buf, 0).value();
+      if (!got) break;
+      const std::string text(reinterpret_cast<const char*>(buf.data()), got->bytes);
+      heard.push_back({now, text});
+      driver_ = got->from;
+      if (text.starts_with("rc ")) continue;
+      const auto it = replies.find(text);
+      const std::string reply = it == replies.end() ? "ok" : it->second;
+      if (!reply.empty()) due_.push_back({now + reply_delay_s, reply});
+    }
+    for (auto it = due_.begin(); it != due_.end();) {
+      if (it->time_s <= now) {
+        (void)sock_.send_to(it->text, driver_);
+        it = due_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  void send_state(std::string_view text, udp::Endpoint to) { (void)sock_.send_to(text, to); }
+  [[nodiscard]] std::uint16_t port() const { return sock_.local_endpoint().port; }
+  [[nodiscard]] std::vector<std::string> texts() const {
+    std::vector<std::string> out;
+    for (const auto& h : heard) out.push_back(h.text);
+    return out;
+  }
+  [[nodiscard]] std::size_t count(std::string_view text) const {
+    return static_cast<std::size_t>(std::count_if(heard.begin(), heard.end(), [&](const Heard& h) { return h.text == text; }));
+  }
+  [[nodiscard]] std::optional<double> first_time(std::string_view text) const {
+    for (const auto& h : heard) {
+      if (h.text == text) return h.time_s;
+    }
+    return std::nullopt;
+  }
+
+  std::map<std::string, std::string> replies;
+  double reply_delay_s = 0.0;
+  std::vector<Heard> heard;
+
+ private:
+  udp::UdpSocket sock_;
+  udp::Endpoint driver_;
+  std::vector<Heard> due_;
+};
+
+TelloLinkParams fast_link() {
+  TelloLinkParams p;
+  p.speed_cm_s = 50;
+  p.handshake_timeout_s = 0.2;
+  p.reply_timeout_s = 0.5;
+  p.takeoff_timeout_s = 2.0;
+  p.land_timeout_s = 2.0;
+  p.min_command_interval_s = 0.02;
+  p.rc_min_interval_s = 0.01;
+  p.rc_resend_period_s = 0.2;
+  p.hover_after_s = 0.15;
+  p.land_after_s = 0.6;
+  return p;
+}
+
+struct Lab {
+  explicit Lab(TelloLinkParams params = fast_link(), bool two = false) {
+    a = std::make_unique<FakeTello>(kDroneA, 0);
+    if (two) b = std::make_unique<FakeTello>(kDroneB, a->port());
+    TelloDriverConfig config;
+    config.drones.push_back(DroneAddress{2, "127.0.0.2", std::nullopt});
+    if (two) config.drones.push_back(DroneAddress{3, "127.0.0.3", std::nullopt});
+    config.tello_port = a->port();
+    config.state_port = 0;
+    config.local_ip = "127.0.0.1";
+    config.link = params;
+    driver = std::make_unique<TelloDriver>(TelloDriver::create(config).value());
+  }
+
+  /// Runs the loop for duration_s of real time; `each` runs every iteration before the poll.
+  void run(double duration_s, const std::function<void(double)>& each = {}) {
+    const double end = now_s() + duration_s;
+    while (now_s() < end) {
+      const double t = now_s();
+      if (each) each(t);
+      ASSERT_TRUE(driver->poll(t, 2).has_value());
+      a->pump(now_s());
+      if (b) b->pump(now_s());
+    }
+  }
+  void take_off() {
+    driver->start(now_s());
+    driver->request(0, Mission::takeoff, now_s());
+    run(0.4, [&](double t) {
+      for (int id : driver->vehicle_ids()) driver->set_rc(id, RcCommand{}, t);
+    });
+  }
+
+  std::unique_ptr<FakeTello> a;
+  std::unique_ptr<FakeTello> b;
+  std::unique_ptr<TelloDriver> driver;
+};
+
+TEST(TelloDriverLoopback, HandshakeComesFirst) {
+  Lab lab;
+  lab.driver->request(2, Mission::takeoff, now_s());
+  lab.driver->set_rc(2, RcCommand{0, 20, 0, 0}, now_s());
+
+  lab.driver->start(now_s());
+  lab.run(0.3);
+
+  const auto heard = lab.a->texts();
+  ASSERT_GE(heard.size(), 3U);
+  EXPECT_EQ(heard[0], "command");
+  EXPECT_EQ(heard[1], "speed 50");
+  EXPECT_EQ(heard[2], "takeoff");
+}
+
+TEST(TelloDriverLoopback, TakeoffAndLandWaitForOk) {
+  Lab lab;
+  lab.a->replies["takeoff"] = "ok";
+  lab.driver->start(now_s());
+  lab.run(0.2);
+  lab.a->reply_delay_s = 0.3;
+  const auto keep_commanding = [&](double t) { lab.driver->set_rc(2, RcCommand{0, 10, 0, 0}, t); };
+
+  lab.driver->request(2, Mission::takeoff, now_s());
+  lab.run(0.6, keep_commanding);
+  lab.driver->request(2, Mission::land, now_s());
+  lab.run(0.6, keep_commanding);
+
+  const auto takeoff_s = lab.a->first_time("takeoff");
+  const auto land_s = lab.a->first_time("land");
+  ASSERT_TRUE(takeoff_s && land_s);
+  for (const auto& h : lab.a->heard) {
+    if (h.time_s > *takeoff_s && h.time_s < *takeoff_s + 0.3 - 0.01) ADD_FAILURE() << "sent before ok: " << h.text;
+    if (h.time_s > *land_s) ADD_FAILURE() << "sent after land: " << h.text;
+  }
+  EXPECT_GE(lab.a->count("rc 0 10 0 0"), 1U) << "rc flows once takeoff is ok";
+  EXPECT_EQ(lab.driver->status(2)->flight, FlightState::landed);
+}
+
+TEST(TelloDriverLoopback, RcValuesForYaw0_90_180AtSpeed50) {
+  Lab lab;
+  lab.take_off();
+  ASSERT_EQ(lab.driver->status(2)->flight, FlightState::flying);
+  const WorldVelocity east{0.25, 0.0, 0.0, 0.0};  // 25 cm/s of a 50 cm/s scale = 50 %
+  const WorldVelocity north_up{0.0, 0.1, 0.05, 0.0};
+
+  lab.driver->set_velocity(2, east, 0.0, now_s());
+  lab.run(0.05);
+  lab.driver->set_velocity(2, east, std::numbers::pi / 2.0, now_s());
+  lab.run(0.05);
+  lab.driver->set_velocity(2, east, std::numbers::pi, now_s());
+  lab.run(0.05);
+  lab.driver->set_velocity(2, north_up, std::numbers::pi, now_s());
+  lab.run(0.05);
+
+  std::vector<std::string> rc;
+  for (const auto& t : lab.a->texts()) {
+    if (t.starts_with("rc ") && t != "rc 0 0 0 0") rc.push_back(t);
+  }
+  EXPECT_EQ(rc, (std::vector<std::string>{"rc 0 50 0 0", "rc 50 0 0 0", "rc 0 -50 0 0", "rc 20 0 10 0"}));
+}
+
+TEST(TelloDriverLoopback, WatchdogHoversThenLands) {
+  Lab lab;
+  lab.take_off();
+  lab.run(0.1, [&](double t) { lab.driver->set_rc(2, RcCommand{0, 30, 0, 0}, t); });
+  const double last_command_s = now_s();
+  const std::size_t before = lab.a->heard.size();
+
+  lab.run(1.0);  // the agent goes silent
+
+  std::vector<Heard> after(lab.a->heard.begin() + static_cast<std::ptrdiff_t>(before), lab.a->heard.end());
+  const auto hover = std::find_if(after.begin(), after.end(), [](const Heard& h) { return h.text == "rc 0 0 0 0"; });
+  ASSERT_NE(hover, after.end());
+  for (auto it = after.begin(); it != hover; ++it) EXPECT_EQ(it->text, "rc 0 30 0 0");
+  EXPECT_NEAR(hover->time_s - last_command_s, 0.15, 0.08);
+  const auto land = std::find_if(after.begin(), after.end(), [](const Heard& h) { return h.text == "land"; });
+  ASSERT_NE(land, after.end());
+  EXPECT_NEAR(land->time_s - last_command_s, 0.6, 0.08);
+  EXPECT_EQ(lab.driver->status(2)->flight, FlightState::landed);
+}
+
+TEST(TelloDriverLoopback, HoldKeepsCommandsFlowingOverRealSockets) {
+  // Scaled-down 15 s rule: with a 0.2 s keep-alive the drone never hears nothing for long.
+  Lab lab;
+  lab.take_off();
+  const std::size_t before = lab.a->heard.size();
+
+  lab.run(2.0, [&](double t) { lab.driver->set_rc(2, RcCommand{}, t); });
+
+  std::vector<Heard> hold(lab.a->heard.begin() + static_cast<std::ptrdiff_t>(before), lab.a->heard.end());
+  ASSERT_GE(hold.size(), 8U);
+  double max_gap_s = 0.0;
+  for (std::size_t i = 1; i < hold.size(); ++i) max_gap_s = std::max(max_gap_s, hold[i].time_s - hold[i - 1].time_s);
+  EXPECT_LE(max_gap_s, 0.2 + 0.08);
+  EXPECT_EQ(lab.a->count("land"), 0U);
+}
+
+TEST(TelloDriverLoopback, ErrorRepliesAreSurfaced) {
+  Lab lab;
+  lab.a->replies["takeoff"] = "error Motor stop\r\n";
+  lab.driver->start(now_s());
+
+  lab.driver->request(2, Mission::takeoff, now_s());
+  lab.run(0.3);
+
+  const auto events = lab.driver->take_events();
+  const auto error = std::find_if(events.begin(), events.end(), [](const DriverEvent& e) {
+    return e.event.kind == LinkEventKind::command_error;
+  });
+  ASSERT_NE(error, events.end());
+  EXPECT_EQ(error->vehicle_id, 2);
+  EXPECT_EQ(error->event.command, "takeoff");
+  EXPECT_EQ(error->event.detail, "error Motor stop");
+  ASSERT_TRUE(lab.driver->status(2)->last_error.has_value());
+  EXPECT_EQ(lab.driver->status(2)->last_error->detail, "error Motor stop");
+}
+
+TEST(TelloDriverLoopback, TwoDronesOnOneProcessStayApart) {
+  Lab lab(fast_link(), /*two=*/true);
+  lab.b->replies["takeoff"] = "error No valid imu";
+  lab.driver->start(now_s());
+  lab.driver->request(0, Mission::takeoff, now_s());
+  lab.run(0.3);
+  const udp::Endpoint state_to{kDriverIp, lab.driver->state_endpoint().port};
+  auto stranger = udp::UdpSocket::open(udp::Endpoint{0x7F000004, 0}).value();
+
+  lab.run(0.3, [&](double t) {
+    lab.driver->set_rc(2, RcCommand{0, 11, 0, 0}, t);
+    lab.driver->set_rc(3, RcCommand{0, 0, 22, 0}, t);
+    lab.a->send_state(kStateBat83, state_to);
+    lab.b->send_state(kStateBat87, state_to);
+    (void)stranger.send_to(kStateBat83, state_to);
+  });
+
+  EXPECT_EQ(lab.driver->status(2)->flight, FlightState::flying);
+  EXPECT_EQ(lab.driver->status(3)->flight, FlightState::landed);
+  EXPECT_GE(lab.a->count("rc 0 11 0 0"), 1U);
+  EXPECT_EQ(lab.a->count("rc 0 0 22 0"), 0U);
+  EXPECT_EQ(lab.b->count("rc 0 11 0 0"), 0U);
+  EXPECT_EQ(lab.b->count("rc 0 0 22 0"), 0U) << "drone 3 never took off";
+  ASSERT_TRUE(lab.driver->status(2)->last_state.has_value());
+  ASSERT_TRUE(lab.driver->status(3)->last_state.has_value());
+  EXPECT_EQ(lab.driver->status(2)->last_state->battery_pct, 83);
+  EXPECT_EQ(lab.driver->status(3)->last_state->battery_pct, 87);
+  EXPECT_TRUE(lab.driver->status(3)->last_state->mission_pad.has_value());
+  EXPECT_GT(lab.driver->stats().foreign_datagrams, 0U);
+  ASSERT_TRUE(lab.driver->status(3)->last_error.has_value());
+  EXPECT_EQ(lab.driver->status(3)->last_error->detail, "error No valid imu");
+  EXPECT_FALSE(lab.driver->status(2)->last_error.has_value());
+}
+
+TEST(TelloDriverLoopback, MalformedStateIsCountedAndDropped) {
+  Lab lab;
+  lab.driver->start(now_s());
+  const udp::Endpoint state_to{kDriverIp, lab.driver->state_endpoint().port};
+
+  lab.a->send_state(kStateBat83, state_to);
+  lab.run(0.05);
+  lab.a->send_state("pitch:x;roll:0;", state_to);
+  lab.run(0.05);
+
+  const DroneStatus* st = lab.driver->status(2);
+  EXPECT_EQ(st->state_stats.accepted, 1U);
+  EXPECT_EQ(st->state_stats.rejected_total(), 1U);
+  EXPECT_EQ(st->last_state->battery_pct, 83) << "the bad packet did not overwrite the good one";
+}
+
+TEST(TelloDriverLoopback, DuplicateDroneAddressesAreRefused) {
+  TelloDriverConfig config;
+  config.drones = {DroneAddress{2, "127.0.0.2", std::nullopt}, DroneAddress{3, "127.0.0.2", std::nullopt}};
+  config.state_port = 0;
+
+  const auto sut = TelloDriver::create(config);
+
+  EXPECT_FALSE(sut.has_value());
+}
+
+TEST(TelloDroneMap, ParsesVehicleEqualsAddressWithOptionalPort) {
+  const auto plain = parse_drone_mapping("2=192.168.10.1");
+  const auto with_port = parse_drone_mapping("3=127.0.0.3:9000");
+
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_EQ(plain->vehicle_id, 2);
+  EXPECT_EQ(plain->ip, "192.168.10.1");
+  EXPECT_FALSE(plain->port.has_value());
+  ASSERT_TRUE(with_port.has_value());
+  EXPECT_EQ(with_port->port, 9000);
+  for (const char* bad : {"2", "=1.2.3.4", "0=1.2.3.4", "2=1.2.3", "2=1.2.3.256", "2=a.b.c.d", "2=1.2.3.4:0",
+                          "2=1.2.3.4:70000"}) {
+    EXPECT_FALSE(parse_drone_mapping(bad).has_value()) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace flock::tello
