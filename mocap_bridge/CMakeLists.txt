@@ -5,6 +5,7 @@ add_library(flock_natnet STATIC
   src/frame_conversion.cpp
   src/body_map.cpp
   src/commands.cpp
+  src/version.cpp
 )
 add_library(flock::natnet ALIAS flock_natnet)
 target_include_directories(flock_natnet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -22,4 +23,10 @@ if(NOT FLOCK_BUILD_FUZZ)
   add_library(flock_natnet_client STATIC src/natnet_client.cpp)
   add_library(flock::natnet_client ALIAS flock_natnet_client)
   target_link_libraries(flock_natnet_client PUBLIC flock::natnet flock::udp)
+endif()
+
+# flock-mocap-bridge: the DDS node (needs the DDS layer of common/).
+if(FLOCK_DDS_ENABLED AND TARGET flock_dds)
+  add_executable(flock-mocap-bridge app/main.cpp app/mocap_bridge_node.cpp)
+  target_link_libraries(flock-mocap-bridge PRIVATE flock::natnet_client flock::dds)
 endif()

@@ -163,3 +163,20 @@ TEST(NatNetBodyMap, NonFinitePositionOrZeroQuaternionGivesNoPose) {
 
 }  // namespace
 }  // namespace flock::natnet
+
+namespace flock::natnet {
+namespace {
+
+TEST(NatNetVersionFlag, ParsesMajorMinorAndFourParts) {
+  EXPECT_EQ(parse_version("4.1"), (Version{4, 1, 0, 0}));
+  EXPECT_EQ(parse_version("3.0.1.2"), (Version{3, 0, 1, 2}));
+}
+
+TEST(NatNetVersionFlag, RejectsMalformedOrUnsupported) {
+  for (const char* bad : {"", "4", "4.", ".1", "4.1.0", "4.1.0.0.0", "1.9", "x.y", "4.-1", "4.1 "}) {
+    EXPECT_FALSE(parse_version(bad).has_value()) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace flock::natnet

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <expected>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -53,6 +54,9 @@ struct Version {
   [[nodiscard]] constexpr bool has_section_sizes() const { return at_least(4, 1); }
   friend constexpr bool operator==(const Version&, const Version&) = default;
 };
+
+/// "3.0", "4.1" or "4.1.0.0" (major 2..9); for --natnet-version.
+[[nodiscard]] std::expected<Version, std::string> parse_version(std::string_view text);
 
 struct Vec3f {
   float x = 0.0F;

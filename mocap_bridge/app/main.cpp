@@ -1,0 +1,54 @@
+// flock-mocap-bridge: OptiTrack Motive (NatNet) -> DDS pose samples (see mocap_bridge_node.hpp).
+#include "mocap_bridge_node.hpp"
+
+#include "flock/common/dds/cli.hpp"
+#include "flock/common/dds/logging.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+  CLI::App app{"flock-mocap-bridge: NatNet rigid bodies -> ENU pose samples"};
+  flock::dds::CommonOptions common;
+  flock::mocap::MocapBridgeOptions options;
+  auto& n = options.natnet;
+  std::vector<std::string> bodies;
+  std::string up_axis = "y";
+  std::string version;
+  flock::dds::add_common_options(app, common);
+  app.add_option("--server-ip", n.server_ip, "Motive host address")->capture_default_str();
+  app.add_option("--local-ip", n.local_ip, "Local interface address for sockets and the multicast join")
+      ->capture_default_str();
+  app.add_option("--multicast-group", n.multicast_group, "NatNet multicast group")->capture_default_str();
+  app.add_option("--data-port", n.data_port, "NatNet data port (multicast)")->capture_default_str();
+  app.add_option("--command-port", n.command_port, "NatNet command port on the server")->capture_default_str();
+  app.add_flag("--unicast", n.unicast, "Unicast mode: CONNECT, then frames to the command socket, KEEPALIVE");
+  app.add_option("--body", bodies, "RIGID_BODY_ID:VEHICLE_ID, repeatable (e.g. --body 2:3)")->required();
+  app.add_option("--up-axis", up_axis, "Motive's up axis: y (default) or z")->capture_default_str();
+  app.add_option("--natnet-version", version, "Parse frames as this version (e.g. 4.1) instead of SERVERINFO's");
+  app.add_option("--mocap-rate-hz", options.mocap_rate_hz, "Motive frame rate; pose deadline = 3 periods")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  for (const auto& b : bodies) {
+    auto mapping = flock::natnet::parse_body_mapping(b);
+    if (!mapping) return std::fprintf(stderr, "%s\n", mapping.error().c_str()), 2;
+    if (auto added = options.bodies.add(*mapping); !added) return std::fprintf(stderr, "%s\n", added.error().c_str()), 2;
+  }
+  auto axis = flock::natnet::parse_up_axis(up_axis);
+  if (!axis) return std::fprintf(stderr, "%s\n", axis.error().c_str()), 2;
+  options.up_axis = *axis;
+  if (!version.empty()) {
+    auto v = flock::natnet::parse_version(version);
+    if (!v) return std::fprintf(stderr, "%s\n", v.error().c_str()), 2;
+    n.version_override = *v;
+  }
+  auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge");
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  auto node = flock::mocap::MocapBridgeNode::create(*dds, std::move(options));
+  if (!node) return flock::dds::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), 1;
+  flock::dds::StopSignal stop;
+  flock::dds::install_stop_handlers(stop);
+  return (*node)->run(stop);
+}

@@ -1,0 +1,57 @@
+#pragma once
+// MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writer;
+// each tracked, mapped rigid body of a frame becomes one MocapPose sample in ENU (z up) with the
+// vehicle id from the body map. Untracked bodies publish nothing, so the agents' pose deadline
+// and their hover/land failsafe take over. Rejected packets and lost streams are logged once
+// per period with their reason. Runs on the caller's thread until the StopSignal fires.
+
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/run_shell.hpp"
+#include "flock/natnet/body_map.hpp"
+#include "flock/natnet/natnet_client.hpp"
+
+#include <spdlog/logger.h>
+
+#include <expected>
+#include <memory>
+#include <string>
+
+namespace flock::mocap {
+
+struct MocapBridgeOptions {
+  natnet::NatNetClientConfig natnet;
+  natnet::BodyMap bodies;
+  natnet::UpAxis up_axis = natnet::UpAxis::y;
+  double mocap_rate_hz = 120.0;         ///< pose deadline = 3 mocap periods
+  double stream_timeout_s = 0.5;        ///< warn when no frame arrives for this long
+  double stats_period_s = 10.0;         ///< log the counters this often (debug)
+};
+
+class MocapBridgeNode {
+ public:
+  static std::expected<std::unique_ptr<MocapBridgeNode>, std::string> create(const dds::ParticipantOptions& dds,
+                                                                            MocapBridgeOptions options);
+  int run(dds::StopSignal& stop);
+
+ private:
+  MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client);
+  void publish(const natnet::FrameOfData& frame);
+  void report(double now_s);
+
+  MocapBridgeOptions options_;
+  natnet::NatNetClient client_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Writer<msg::MocapPose> pose_writer_;
+  dds::RateLimiter limiter_{std::chrono::milliseconds(2000)};
+  std::uint64_t poses_published_ = 0;
+  std::uint64_t untracked_ = 0;
+  std::uint64_t unmapped_ = 0;
+  std::uint64_t invalid_ = 0;
+  std::optional<double> last_frame_s_;
+  double last_stats_s_ = 0.0;
+  bool stream_lost_logged_ = false;
+};
+
+}  // namespace flock::mocap
