@@ -170,6 +170,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
       {"mrf.max_speed_mps", real(m.max_speed_mps)},
       {"mrf.horizon_s", real(m.horizon_s)},
       {"mrf.period_s", real(m.period_s)},
+      {"mrf.command_lead_s", real(m.command_lead_s)},
       {"mrf.alignment_scale", real(m.alignment_scale)},
       {"mrf.input_scale", real(m.input_scale)},
       {"mrf.input_turn_scale_rad", real(m.input_turn_scale_rad)},

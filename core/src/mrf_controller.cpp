@@ -269,7 +269,8 @@ ControlOutput MrfController::step(const VehicleState& self, std::span<const Vehi
   Vec3 u_star = (1.0 - p.smoothing) * self.last_input_mps2 + p.smoothing * candidates_[chosen];
   const double u_norm = u_star.norm();
   if (u_norm > p.max_input_mps2) u_star *= p.max_input_mps2 / u_norm;
-  Vec3 v_cmd = self.velocity_mps + u_star * dt_s;
+  const double lead_s = p.command_lead_s > 0.0 ? p.command_lead_s : dt_s;
+  Vec3 v_cmd = self.velocity_mps + u_star * lead_s;
   const double v_norm = v_cmd.norm();
   if (v_norm > p.max_speed_mps) v_cmd *= p.max_speed_mps / v_norm;
   out.input_mps2 = u_star;

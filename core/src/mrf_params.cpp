@@ -44,6 +44,8 @@ std::expected<void, ParamError> MrfParams::validate() const {
   if (!positive(max_speed_mps)) return refuse("max_speed_mps", max_speed_mps, "must be > 0");
   if (!positive(horizon_s) || horizon_s > 10) return refuse("horizon_s", horizon_s, "must be in (0, 10]");
   if (!positive(period_s) || period_s > 1) return refuse("period_s", period_s, "must be in (0, 1]");
+  if (!(std::isfinite(command_lead_s) && command_lead_s >= 0.0 && command_lead_s <= 10.0))
+    return refuse("command_lead_s", command_lead_s, "must be in [0, 10] (0 = the control period)");
   if (!positive(alignment_scale)) return refuse("alignment_scale", alignment_scale, "must be > 0");
   if (!positive(input_scale)) return refuse("input_scale", input_scale, "must be > 0");
   if (!positive(input_turn_scale_rad)) return refuse("input_turn_scale_rad", input_turn_scale_rad, "must be > 0");

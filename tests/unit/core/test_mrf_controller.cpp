@@ -111,6 +111,14 @@ TEST(MrfController, SmoothsTheChosenInputWithThePreviousOne) {
   EXPECT_NEAR(out.velocity_cmd_mps.x(), 0.005, 1e-12);
 }
 
+TEST(MrfController, CommandLeadReplacesDtInTheVelocityCommand) {
+  // As above, u* = (0.1, 0); with command_lead_s = 0.35: v* = 0 + 0.1·0.35 = (0.035, 0).
+  MrfParams p;
+  p.command_lead_s = 0.35;
+  const auto out = make(p).step(at(2, Vec3::Zero(), Vec3::Zero(), Vec3(0.5, 0, 0)), {}, std::nullopt, 0.02);
+  EXPECT_NEAR(out.velocity_cmd_mps.x(), 0.035, 1e-12);
+}
+
 TEST(MrfController, ClampsInputToUmaxAndCommandToVmax) {
   // u_last = (10, 0) → u* = 0.2·10 = 2 m/s² → clamped to 0.7. v = (0.35, 0) → v* = 0.385 →
   // clamped to 0.35.

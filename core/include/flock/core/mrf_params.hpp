@@ -28,6 +28,10 @@ struct MrfParams {
   // Prediction and timing
   double horizon_s = 0.15;           ///< t_p
   double period_s = 0.05;            ///< Δt
+  /// Lead of the velocity command v* = v + u*·lead. 0 (default) uses the step's dt, as the
+  /// paper's eq. (velocity command). A vehicle with a first-order velocity lag τ realises u*
+  /// only with lead = τ (see the experiment preset).
+  double command_lead_s = 0.0;
   // Potentials
   double alignment_scale = 4.0;      ///< k_l
   double input_scale = 7.0;          ///< k_c
