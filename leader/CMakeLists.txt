@@ -1,1 +1,3 @@
-# owned by its area; filled in as it lands
+# flock-leader: the agent node with path guidance (agent/), role LEADER.
+add_executable(flock-leader src/main.cpp)
+target_link_libraries(flock-leader PRIVATE flock::agent_node)

@@ -44,7 +44,7 @@ bool StatusFile::write() const {
     std::lock_guard lock(mutex_);
     for (const auto& [k, v] : strings_) json += fmt::format("  \"{}\": \"{}\",\n", json_escape(k), json_escape(v));
     for (const auto& [k, v] : numbers_) {
-      json += fmt::format("  \"{}\": {},\n", json_escape(k), std::isfinite(v) ? fmt::format("{:.9g}", v) : "null");
+      json += fmt::format("  \"{}\": {},\n", json_escape(k), !std::isfinite(v) ? std::string("null") : std::abs(v) >= 1e6 ? fmt::format("{:.4f}", v) : fmt::format("{:.9g}", v));
     }
     json += "  \"events\": [";
     for (std::size_t i = 0; i < events_.size(); ++i) {

@@ -1,0 +1,125 @@
+#pragma once
+// The DDS node around one vehicle's guidance, shared by flock-agent (a follower: core's
+// controller on k-NN + leader) and flock-leader (its reference path). It keeps the latest own pose
+// (pose topic, filtered to its id), the latest state of every other vehicle (state topic) and the
+// mission commands. It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
+// 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
+// failsafe.neighbour_timeout_s (and alive by liveliness), guidance, then it publishes its UavState
+// and its VelocityCommand. Failsafe policy (architecture.md) lives here and in ModeMachine, never
+// in core. It refuses to start when another process already publishes its id. DDS listeners and
+// the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
+// wait for the next step. Own velocity: from the pose sample if it carries one, else a filtered
+// finite difference of positions.
+
+#include "flock/agent/guidance.hpp"
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/dds/status_file.hpp"
+#include "flock/common/dds/validation.hpp"
+
+#include <flock/common/config.hpp>
+
+#include <atomic>
+#include <expected>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace flock::agent {
+
+struct AgentOptions {
+  int id = 2;
+  bool leader = false;       ///< flock-leader: role LEADER, path guidance, no leader to wait for
+  std::string controller;    ///< follower: mrf | vasarhelyi; empty: the preset's
+  bool autostart = false;    ///< act as if START had been received
+  double id_check_s = 1.0;   ///< listen this long for another writer of our id before starting
+  std::string status_file;
+};
+
+class AgentNode {
+ public:
+  static std::expected<std::unique_ptr<AgentNode>, dds::DdsError> create(const dds::ParticipantOptions& dds,
+                                                                         const config::Preset& preset,
+                                                                         const AgentOptions& options);
+  ~AgentNode();
+  /// Runs until `stop`; returns the process exit code.
+  int run(dds::StopSignal& stop);
+
+ private:
+  struct Other {
+    msg::UavState state;
+    double rx_s = 0.0;
+    eprosima::fastrtps::rtps::InstanceHandle_t writer;
+    bool alive = true;
+    bool dropped = false;
+  };
+
+  AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance);
+  std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
+  std::expected<void, dds::DdsError> check_duplicate_id();
+  void on_pose(const msg::MocapPose& p);
+  void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
+  void on_state_liveliness(const eprosima::fastdds::dds::LivelinessChangedStatus& s);
+  void on_mission(const msg::MissionCommand& m);
+  void on_deadline_missed(const char* topic, std::uint32_t count);
+  /// Samples built under the lock and written after it is released: a write may deliver to this
+  /// process's own readers synchronously, on this thread.
+  struct Outgoing {
+    msg::VelocityCommand command;
+    msg::UavState state;
+  };
+  std::optional<Outgoing> step_locked(double now_s, bool pose_triggered);
+  Outgoing outgoing_locked(const core::Vec3& velocity_cmd, const core::Vec3& input,
+                           const std::vector<int>& neighbours, bool pose_triggered);
+  void publish(std::optional<Outgoing> out);
+  void log_transition(const dds::Transition& t, double now_s);
+  dds::Freshness freshness(double now_s) const;
+  void write_status();
+
+  config::Preset preset_;
+  AgentOptions options_;
+  std::unique_ptr<Guidance> guidance_;
+  std::shared_ptr<spdlog::logger> log_;
+  dds::RejectLog rejects_;
+  dds::ValidationLimits limits_;
+  dds::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
+  dds::StatusFile status_;
+  dds::ModeMachine machine_;
+  const double dt_s_;
+
+  mutable std::mutex mutex_;
+  // own pose
+  std::optional<msg::MocapPose> pose_;
+  double pose_rx_s_ = 0.0;
+  std::uint64_t pose_seq_ = 0;
+  std::uint64_t stepped_pose_seq_ = 0;
+  core::Vec3 velocity_est_mps_ = core::Vec3::Zero();
+  std::optional<std::pair<double, core::Vec3>> prev_pose_;  ///< (stamp s, position) for differencing
+  // others
+  std::map<std::uint32_t, Other> others_;
+  std::optional<double> leader_rx_s_;
+  // own output memory
+  core::Vec3 last_input_mps2_ = core::Vec3::Zero();
+  std::uint32_t control_seq_ = 0;
+  std::int64_t last_mission_stamp_ns_ = 0;
+  std::optional<std::pair<double, core::Vec3>> jog_;  ///< (until s, velocity)
+  bool guided_ = false;  ///< last step flew under guidance (for on_resume)
+  // counters
+  std::uint64_t deadline_misses_ = 0;
+  std::uint64_t steps_ = 0;
+  double estop_latency_ms_ = -1.0;
+  std::optional<std::uint32_t> duplicate_seen_;
+  double t0_wall_s_ = 0.0;
+  double pose_rx_wall_s_ = 0.0;
+  std::atomic<dds::StopSignal*> wake_{nullptr};
+
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Writer<msg::UavState> state_writer_;
+  dds::Writer<msg::VelocityCommand> command_writer_;
+};
+
+}  // namespace flock::agent

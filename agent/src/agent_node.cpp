@@ -1,0 +1,396 @@
+#include "flock/agent/agent_node.hpp"
+
+#include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/convert.hpp"
+
+#include <cmath>
+#include <thread>
+
+namespace flock::agent {
+
+using dds::mono_now_s;
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
+constexpr double kVelocityFilter = 0.5;  ///< weight of a new finite-difference velocity
+}  // namespace
+
+AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance)
+    : preset_(preset),
+      options_(std::move(options)),
+      guidance_(std::move(guidance)),
+      log_(dds::make_logger((options_.leader ? "leader." : "agent.") + std::to_string(options_.id))),
+      rejects_(log_),
+      status_(options_.status_file),
+      machine_(preset.failsafe, !options_.leader),
+      dt_s_(preset.mrf.period_s) {}
+
+AgentNode::~AgentNode() { participant_.reset(); }
+
+std::expected<std::unique_ptr<AgentNode>, dds::DdsError> AgentNode::create(const dds::ParticipantOptions& dds,
+                                                                           const config::Preset& preset,
+                                                                           const AgentOptions& options) {
+  if (options.id < 1 || options.id > 254) {
+    return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, "--id must be within 1..254"});
+  }
+  auto guidance = options.leader ? make_leader_guidance(preset) : make_follower_guidance(preset, options.controller);
+  if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, guidance.error()});
+  std::unique_ptr<AgentNode> self(new AgentNode(preset, options, std::move(*guidance)));
+  if (auto c = self->connect(dds); !c) return std::unexpected(c.error());
+  if (auto d = self->check_duplicate_id(); !d) return std::unexpected(d.error());
+  return self;
+}
+
+std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOptions& dds) {
+  auto participant = dds::Participant::create(dds);
+  if (!participant) return std::unexpected(participant.error());
+  participant_ = std::move(*participant);
+  const double deadline_s = 3.0 * dt_s_;
+
+  dds::ReaderCallbacks<msg::UavState> state_cb;
+  state_cb.on_sample = [this](const msg::UavState& s, const fdds::SampleInfo& i) { on_state(s, i); };
+  state_cb.on_liveliness_changed = [this](const auto& s) { on_state_liveliness(s); };
+  state_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("state", s.total_count_change); };
+  if (auto r = participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
+    return std::unexpected(r.error());
+  }
+  dds::ReaderCallbacks<msg::MocapPose> pose_cb;
+  pose_cb.on_sample = [this](const msg::MocapPose& p, const auto&) { on_pose(p); };
+  pose_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("pose", s.total_count_change); };
+  if (auto r = participant_->make_reader<msg::MocapPose>(
+          pose_cb, dds::with_deadline_and_filter(deadline_s, "id = " + std::to_string(options_.id)));
+      !r) {
+    return std::unexpected(r.error());
+  }
+  dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
+  mission_cb.on_sample = [this](const msg::MissionCommand& m, const auto&) { on_mission(m); };
+  if (auto r = participant_->make_reader<msg::MissionCommand>(mission_cb); !r) return std::unexpected(r.error());
+
+  auto sw = participant_->make_writer<msg::UavState>(dds::with_deadline(deadline_s));
+  if (!sw) return std::unexpected(sw.error());
+  state_writer_ = *sw;
+  auto cw = participant_->make_writer<msg::VelocityCommand>(dds::with_deadline(deadline_s));
+  if (!cw) return std::unexpected(cw.error());
+  command_writer_ = *cw;
+  return {};
+}
+
+std::expected<void, dds::DdsError> AgentNode::check_duplicate_id() {
+  if (options_.id_check_s <= 0) return {};
+  std::this_thread::sleep_for(std::chrono::duration<double>(options_.id_check_s));
+  std::lock_guard lock(mutex_);
+  if (duplicate_seen_) {
+    return std::unexpected(dds::DdsError{
+        dds::DdsErrc::kDuplicateId,
+        "another process already publishes the state of vehicle " + std::to_string(options_.id) +
+            " on this domain and swarm; refusing to run a second one (stop it, or pick another --id)"});
+  }
+  return {};
+}
+
+void AgentNode::on_deadline_missed(const char* topic, std::uint32_t count) {
+  std::lock_guard lock(mutex_);
+  deadline_misses_ += count;
+  if (warn_limit_.allow(std::string("deadline.") + topic)) {
+    log_->warn("{} deadline ({:.0f} ms) missed ({} so far)", topic, 3e3 * dt_s_, deadline_misses_);
+  }
+}
+
+void AgentNode::on_pose(const msg::MocapPose& p) {
+  if (p.id() != static_cast<std::uint32_t>(options_.id)) return;  // content filter not applied
+  if (auto bad = dds::validate(p, limits_)) {
+    rejects_.reject("pose", p.id(), *bad);
+    return;
+  }
+  if (!p.tracking_valid()) {
+    if (warn_limit_.allow("tracking")) log_->warn("pose sample with tracking_valid = false ignored");
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    const core::Vec3 pos = dds::to_vec(p.position_enu_m());
+    const double stamp_s = static_cast<double>(p.stamp_ns()) * 1e-9;
+    if (p.velocity_valid()) {
+      velocity_est_mps_ = dds::to_vec(p.velocity_enu_mps());
+    } else if (prev_pose_ && stamp_s > prev_pose_->first) {
+      const core::Vec3 v = (pos - prev_pose_->second) / (stamp_s - prev_pose_->first);
+      velocity_est_mps_ = (1.0 - kVelocityFilter) * velocity_est_mps_ + kVelocityFilter * v;
+    }
+    prev_pose_ = std::make_pair(stamp_s, pos);
+    pose_ = p;
+    pose_rx_s_ = mono_now_s();
+    pose_rx_wall_s_ = wall_s();
+    ++pose_seq_;
+  }
+  if (auto* w = wake_.load()) w->notify();
+}
+
+void AgentNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
+  if (auto bad = dds::validate(s, limits_)) {
+    rejects_.reject("state", s.id(), *bad);
+    return;
+  }
+  const double now = mono_now_s();
+  std::lock_guard lock(mutex_);
+  if (s.id() == static_cast<std::uint32_t>(options_.id)) {
+    if (state_writer_ && info.publication_handle == state_writer_.handle()) return;
+    if (!duplicate_seen_) duplicate_seen_ = s.id();
+    rejects_.reject("state", s.id(), {dds::RejectReason::kDuplicateId, "another writer publishes our own id"});
+    return;
+  }
+  auto it = others_.find(s.id());
+  if (it != others_.end()) {
+    Other& o = it->second;
+    if (o.alive && o.writer != info.publication_handle && now - o.rx_s <= preset_.failsafe.neighbour_timeout_s) {
+      rejects_.reject("state", s.id(),
+                      {dds::RejectReason::kDuplicateId, "two writers publish this id; keeping the first"});
+      return;
+    }
+    if (o.dropped) log_->info("vehicle {} back", s.id());
+    o.state = s;
+    o.rx_s = now;
+    o.writer = info.publication_handle;
+    o.alive = true;
+    o.dropped = false;
+  } else {
+    others_.emplace(s.id(), Other{s, now, info.publication_handle, true, false});
+    log_->debug("vehicle {} seen", s.id());
+  }
+  if (s.role() == msg::ROLE_LEADER) leader_rx_s_ = now;
+}
+
+void AgentNode::on_state_liveliness(const fdds::LivelinessChangedStatus& s) {
+  if (s.not_alive_count_change <= 0) return;
+  std::lock_guard lock(mutex_);
+  for (auto& [id, o] : others_) {
+    if (o.alive && o.writer == s.last_publication_handle) {
+      o.alive = false;
+      log_->warn("vehicle {} lost: its state writer's liveliness lease expired", id);
+    }
+  }
+}
+
+dds::Freshness AgentNode::freshness(double now_s) const {
+  dds::Freshness f;
+  if (pose_) f.pose_age_s = now_s - pose_rx_s_;
+  for (const auto& [id, o] : others_) {
+    if (o.state.role() == msg::ROLE_LEADER) {
+      const double age = o.alive ? now_s - o.rx_s : 1e9;
+      if (!f.leader_age_s || age < *f.leader_age_s) f.leader_age_s = age;
+    }
+  }
+  return f;
+}
+
+void AgentNode::log_transition(const dds::Transition& t, double now_s) {
+  const double w = wall_s();
+  const std::string text = std::string(dds::to_string(t.from)) + " -> " + std::string(dds::to_string(t.to)) +
+                           " (" + std::string(dds::to_string(t.reason)) + ")";
+  if (t.to == dds::Mode::kHold || t.to == dds::Mode::kLanding || t.to == dds::Mode::kEmergency) {
+    log_->warn("mode {}", text);
+  } else {
+    log_->info("mode {}", text);
+  }
+  status_.event(w, text);
+  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kPoseLost) {
+    status_.set("pose_lost_last_pose_t_s", pose_rx_wall_s_);
+    status_.set("pose_lost_hold_t_s", w);
+    log_->warn("own pose lost: last sample {:.0f} ms ago; hovering, landing in {:.2f} s unless it returns",
+               (now_s - pose_rx_s_) * 1e3, preset_.failsafe.land_after_s);
+  }
+  if (t.to == dds::Mode::kLanding && t.reason == dds::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
+  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kLeaderLost) status_.set("leader_lost_hold_t_s", w);
+}
+
+void AgentNode::on_mission(const msg::MissionCommand& m) {
+  if (auto bad = dds::validate(m, limits_)) {
+    rejects_.reject("mission_command", m.target_id(), *bad);
+    return;
+  }
+  if (m.target_id() != 0 && m.target_id() != static_cast<std::uint32_t>(options_.id)) return;
+  const double now = mono_now_s();
+  std::optional<Outgoing> out;
+  std::unique_lock lock(mutex_);
+  if (m.stamp_ns() < last_mission_stamp_ns_) {
+    log_->debug("older mission command ignored");
+    return;
+  }
+  last_mission_stamp_ns_ = m.stamp_ns();
+  const dds::Mission mission = dds::from_msg(m.kind());
+  log_->info("mission {} ({})", dds::to_string(mission), m.target_id() == 0 ? "all" : "this vehicle");
+  if (auto t = machine_.on_mission(mission, now, freshness(now))) log_transition(*t, now);
+  if (mission == dds::Mission::kJog) {
+    jog_ = std::make_pair(now + m.jog_duration_s(), dds::to_vec(m.jog_velocity_enu_mps()));
+  }
+  if (mission == dds::Mission::kEmergencyStop) {
+    estop_latency_ms_ = static_cast<double>(dds::wall_now_ns() - m.stamp_ns()) * 1e-6;
+    status_.set("estop_latency_ms", estop_latency_ms_);
+    log_->warn("EMERGENCY_STOP received {:.1f} ms after it was sent: zero velocity, motors off", estop_latency_ms_);
+    if (pose_) out = outgoing_locked(core::Vec3::Zero(), core::Vec3::Zero(), {}, false);
+  }
+  lock.unlock();
+  publish(std::move(out));
+}
+
+std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pose_triggered) {
+  ++steps_;
+  if (auto t = machine_.update(now_s, freshness(now_s))) log_transition(*t, now_s);
+  if (!pose_) return std::nullopt;  // nothing known about ourselves yet: stay silent
+
+  const bool planar = preset_.mrf.dimension == 2;
+  core::VehicleState self;
+  self.id = options_.id;
+  self.role = options_.leader ? core::Role::kLeader : core::Role::kFollower;
+  self.position_m = dds::to_vec(pose_->position_enu_m());
+  self.velocity_mps = velocity_est_mps_;
+  self.last_input_mps2 = last_input_mps2_;
+  if (planar) {
+    self.position_m.z() = 0.0;
+    self.velocity_mps.z() = 0.0;
+  }
+
+  std::vector<core::VehicleState> others;
+  others.reserve(others_.size());
+  for (auto& [id, o] : others_) {
+    const double age = now_s - o.rx_s;
+    if (!o.alive || age > preset_.failsafe.neighbour_timeout_s) {
+      if (!o.dropped) {
+        o.dropped = true;
+        log_->warn("vehicle {} dropped from the neighbours: {}", id,
+                   o.alive ? "no state for " + std::to_string(static_cast<int>(age * 1e3)) + " ms"
+                           : std::string("liveliness lost"));
+      }
+      continue;
+    }
+    others.push_back(dds::to_core(o.state, planar));
+  }
+
+  core::Vec3 v = core::Vec3::Zero();
+  core::Vec3 u = core::Vec3::Zero();
+  std::vector<int> neighbours;
+  const dds::Action action = machine_.action();
+  const bool guided = action == dds::Action::kFlock || (action == dds::Action::kHoldSeparated && !options_.leader);
+  if (guided) {
+    if (!guided_) guidance_->on_resume(self, now_s);
+    const auto g = guidance_->step(self, others, action == dds::Action::kFlock, now_s, dt_s_);
+    if (g.valid) {
+      v = g.velocity_cmd_mps;
+      u = g.input_mps2;
+    } else if (warn_limit_.allow("invalid")) {
+      log_->warn("controller refused non-finite inputs: hovering this step");
+    }
+    neighbours = g.neighbour_ids;
+  }
+  guided_ = guided;
+  if (jog_ && machine_.mode() == dds::Mode::kHold && machine_.reason() == dds::Reason::kOperator) {
+    if (now_s < jog_->first) v = jog_->second;
+    else jog_.reset();
+  }
+  if (planar) v.z() = 0.0;
+  last_input_mps2_ = u;
+  return outgoing_locked(v, u, neighbours, pose_triggered);
+}
+
+void AgentNode::publish(std::optional<Outgoing> out) {
+  if (!out) return;
+  command_writer_.write(out->command);
+  state_writer_.write(out->state);
+}
+
+AgentNode::Outgoing AgentNode::outgoing_locked(const core::Vec3& v, const core::Vec3& u,
+                                               const std::vector<int>& neighbours, bool pose_triggered) {
+  const std::int64_t stamp = dds::wall_now_ns();
+  msg::VelocityCommand c;
+  c.id(static_cast<std::uint32_t>(options_.id));
+  c.stamp_ns(stamp);
+  c.pose_stamp_ns(pose_triggered ? pose_->stamp_ns() : 0);
+  c.velocity_enu_mps(dds::to_msg(v));
+  c.input_ff_enu_mps2(dds::to_msg(u));
+  c.yaw_rate_radps(0.0);
+  c.mode(dds::to_msg(machine_.mode()));
+
+  msg::UavState s;
+  s.id(static_cast<std::uint32_t>(options_.id));
+  s.role(options_.leader ? msg::ROLE_LEADER : msg::ROLE_FOLLOWER);
+  s.mode(dds::to_msg(machine_.mode()));
+  s.reason(dds::to_msg(machine_.reason()));
+  s.stamp_ns(stamp);
+  s.position_enu_m(pose_->position_enu_m());
+  s.velocity_enu_mps(dds::to_msg(velocity_est_mps_));
+  s.last_input_enu_mps2(dds::to_msg(u));
+  s.control_seq(++control_seq_);
+  std::vector<std::uint32_t> ids;
+  for (int n : neighbours) {
+    if (ids.size() < 32) ids.push_back(static_cast<std::uint32_t>(n));
+  }
+  s.neighbour_ids(ids);
+  s.deadline_misses(static_cast<std::uint32_t>(deadline_misses_));
+  s.samples_rejected(static_cast<std::uint32_t>(rejects_.total()));
+  return Outgoing{c, s};
+}
+
+void AgentNode::write_status() {
+  std::lock_guard lock(mutex_);
+  status_.set("node", std::string(options_.leader ? "leader" : "agent"));
+  status_.set("id", options_.id);
+  status_.set("mode", std::string(dds::to_string(machine_.mode())));
+  status_.set("reason", std::string(dds::to_string(machine_.reason())));
+  status_.set("steps", static_cast<double>(steps_));
+  status_.set("deadline_misses", static_cast<double>(deadline_misses_));
+  status_.set("samples_rejected", static_cast<double>(rejects_.total()));
+  for (auto r : {dds::RejectReason::kNotFinite, dds::RejectReason::kOutOfRange, dds::RejectReason::kBadId,
+                 dds::RejectReason::kDuplicateId}) {
+    status_.set("rejected_" + std::string(dds::to_string(r)), static_cast<double>(rejects_.count(r)));
+  }
+  int alive = 0;
+  for (const auto& [id, o] : others_) alive += (o.alive && !o.dropped) ? 1 : 0;
+  status_.set("others_alive", alive);
+  status_.write();
+}
+
+int AgentNode::run(dds::StopSignal& stop) {
+  wake_ = &stop;
+  const double now0 = mono_now_s();
+  if (options_.autostart) {
+    std::lock_guard lock(mutex_);
+    if (auto t = machine_.on_mission(dds::Mission::kStart, now0, freshness(now0))) log_transition(*t, now0);
+  }
+  log_->info("running: {} every {:.0f} ms", options_.leader ? "path" : "controller", dt_s_ * 1e3);
+  double last_step = now0;
+  double next_status = now0;
+  auto new_pose = [this] {
+    std::lock_guard lock(mutex_);
+    return pose_seq_ != stepped_pose_seq_;
+  };
+  while (!stop.stopped()) {
+    const double timer_s = last_step + 1.5 * dt_s_;
+    if (stop.wait_for(std::chrono::duration<double>(std::max(0.0, timer_s - mono_now_s())), new_pose)) break;
+    double now = mono_now_s();
+    const bool triggered = new_pose();
+    if (triggered && now - last_step < 0.8 * dt_s_) {
+      if (stop.wait_for(std::chrono::duration<double>(last_step + 0.8 * dt_s_ - now))) break;
+      now = mono_now_s();
+    }
+    if (triggered || now >= timer_s) {
+      std::optional<Outgoing> out;
+      {
+        std::lock_guard lock(mutex_);
+        out = step_locked(now, triggered);
+        stepped_pose_seq_ = pose_seq_;
+      }
+      publish(std::move(out));
+      last_step = now;
+    }
+    if (now >= next_status) {
+      write_status();
+      next_status = now + 1.0;
+    }
+  }
+  write_status();
+  wake_ = nullptr;
+  log_->info("stopped");
+  return 0;
+}
+
+}  // namespace flock::agent

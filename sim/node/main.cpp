@@ -1,0 +1,40 @@
+// flock-sim: simulated vehicles on DDS (see sim_node.hpp).
+#include "sim_node.hpp"
+
+#include "flock/common/dds/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+int main(int argc, char** argv) {
+  CLI::App app{"flock-sim: N simulated vehicles; publishes poses, applies velocity commands"};
+  flock::dds::CommonOptions common;
+  flock::simnode::SimOptions options;
+  std::vector<std::string> drops;
+  flock::dds::add_common_options(app, common);
+  app.add_option("--vehicles", options.vehicles, "Number of vehicles, leader included (id 1)")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of the start positions and model noise")->capture_default_str();
+  app.add_option("--pose-rate-hz", options.pose_rate_hz, "Pose rate (0: one per control period)");
+  app.add_option("--drop-pose", drops, "Fault injection ID@T: stop ID's poses T s after START");
+  app.add_option("--status-file", options.status_file, "Write a JSON status report here");
+  CLI11_PARSE(app, argc, argv);
+
+  for (const auto& d : drops) {
+    const auto at = d.find('@');
+    try {
+      if (at == std::string::npos) throw std::invalid_argument(d);
+      options.drop_pose_after_start_s[std::stoi(d.substr(0, at))] = std::stod(d.substr(at + 1));
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "--drop-pose expects ID@SECONDS, got '%s'\n", d.c_str());
+      return 2;
+    }
+  }
+  auto dds = flock::dds::apply_common_options(common, "flock-sim");
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  auto preset = flock::config::load_preset(common.preset);
+  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+  auto node = flock::simnode::SimNode::create(*dds, *preset, options);
+  if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), 1;
+  flock::dds::StopSignal stop;
+  flock::dds::install_stop_handlers(stop);
+  return (*node)->run(stop);
+}

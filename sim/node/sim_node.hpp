@@ -1,0 +1,84 @@
+#pragma once
+// flock-sim: stands in for the hardware of N vehicles. It integrates one vehicle model per id
+// (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate and
+// its VehicleStatus at 2 Hz, and applies the latest VelocityCommand of each id. A vehicle with no
+// command for command_timeout_s hovers; a command in mode LANDING makes it descend and land; an
+// EMERGENCY_STOP mission (or a command in mode EMERGENCY) stops it at once and drops it to the
+// ground with the motors off. Vehicle 1 starts at the leader path's start point, the others like
+// the experiment scenario (preset box, minimum spacing, --seed). Fault hook for tests:
+// --drop-pose ID@T stops publishing the pose of ID T seconds after the START mission.
+
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/dds/status_file.hpp"
+#include "flock/common/dds/validation.hpp"
+
+#include <flock/common/config.hpp>
+#include <flock/sim/vehicle_model.hpp>
+
+#include <expected>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flock::simnode {
+
+struct SimOptions {
+  int vehicles = 7;
+  unsigned seed = 1;
+  double pose_rate_hz = 0.0;         ///< 0: one pose per control period of the preset
+  std::map<int, double> drop_pose_after_start_s;  ///< id -> seconds after START
+  std::string status_file;
+  double land_speed_mps = 0.5;
+};
+
+class SimNode {
+ public:
+  static std::expected<std::unique_ptr<SimNode>, std::string> create(
+      const dds::ParticipantOptions& dds, const config::Preset& preset, const SimOptions& options);
+  ~SimNode();
+  int run(dds::StopSignal& stop);
+
+ private:
+  struct Vehicle {
+    int id = 0;
+    std::unique_ptr<sim::VehicleModel> model;
+    msg::VelocityCommand last_command;
+    std::optional<double> command_rx_s;
+    bool landed = false;
+    bool motors_off = false;
+    bool pose_dropped = false;
+    std::uint64_t commands = 0;
+    msg::Mode last_mode = msg::MODE_WAITING;
+  };
+
+  SimNode(const config::Preset& preset, SimOptions options);
+  void on_command(const msg::VelocityCommand& c);
+  void on_mission(const msg::MissionCommand& m);
+  void step(double now_s, double dt_s);
+  void write_status();
+  double pose_rate_hz() const;
+
+  config::Preset preset_;
+  SimOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  dds::RejectLog rejects_;
+  dds::ValidationLimits limits_;
+  dds::StatusFile status_;
+  std::mutex mutex_;
+  std::vector<Vehicle> vehicles_;
+  std::optional<double> start_s_;
+  double t0_s_ = 0.0;
+  double estop_latency_ms_max_ = -1.0;
+  int estops_ = 0;
+  std::uint64_t deadline_misses_ = 0;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Writer<msg::MocapPose> pose_writer_;
+  dds::Writer<msg::VehicleStatus> status_writer_;
+};
+
+}  // namespace flock::simnode
