@@ -1,0 +1,72 @@
+#pragma once
+// The swarm monitor: a DDS reader like any other. It keeps the latest UavState of every vehicle
+// and the pose→command latency of every VelocityCommand computed from a fresh pose
+// (command.stamp_ns − command.pose_stamp_ns: pose transport + control + write, one host's clock),
+// records one frame per control period into common::RunRecorder (the same files as
+// flock-experiment), publishes SwarmMetrics, and sends the swarm's mission commands. Deadline
+// misses and rejected samples are the sums of the counters every vehicle reports in its state,
+// plus the monitor's own.
+
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/participant.hpp"
+
+#include <flock/common/config.hpp>
+#include <flock/common/dds/mode_machine.hpp>
+#include <flock/common/run_recorder.hpp>
+
+#include <expected>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace flock::swarm {
+
+struct Progress {
+  std::map<std::string, int> modes;
+  int vehicles = 0;
+  double order = 0.0;
+  double d_min_m = 0.0;
+  bool have_metrics = false;
+};
+
+class Monitor {
+ public:
+  static std::expected<std::unique_ptr<Monitor>, dds::DdsError> create(const dds::ParticipantOptions& dds,
+                                                                       const config::Preset& preset,
+                                                                       common::RunInfo info);
+  ~Monitor();
+
+  bool send_mission(dds::Mission mission, std::uint32_t target_id = 0);
+  /// Vehicles whose state arrived within the last second.
+  int vehicles_alive(double now_s) const;
+  /// Records one frame at scenario time t_s (vehicles with state fresher than 0.5 s).
+  void sample(double t_s, double now_s);
+  Progress progress(double now_s) const;
+  std::map<std::string, double> extras() const;
+  const common::RunRecorder& recorder() const { return recorder_; }
+
+ private:
+  struct Seen {
+    msg::UavState state;
+    double rx_s = 0.0;
+  };
+  Monitor(const config::Preset& preset, common::RunInfo info);
+
+  config::Preset preset_;
+  common::RunRecorder recorder_;
+  std::shared_ptr<spdlog::logger> log_;
+  mutable std::mutex mutex_;
+  std::map<std::uint32_t, Seen> seen_;
+  std::vector<double> latency_us_;
+  std::uint64_t own_deadline_misses_ = 0;
+  std::uint32_t mission_seq_ = 0;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Writer<msg::MissionCommand> mission_writer_;
+  dds::Writer<msg::SwarmMetrics> metrics_writer_;
+};
+
+double percentile(std::vector<double> values, double q);
+
+}  // namespace flock::swarm

@@ -1,0 +1,45 @@
+#pragma once
+// flock-swarm: the one-command local swarm. It starts flock-sim, flock-leader and N−1 flock-agent
+// processes on this host (loopback DDS unless told otherwise), waits until every vehicle
+// publishes its state, sends START, prints progress once a second (time, mode counts, order,
+// d_min), executes scheduled faults (--fault T:kill:ID, T:restart:ID, T:drop-pose:ID), and after
+// --duration seconds (or Ctrl-C) writes the run folder through common::RunRecorder
+// (timeseries.csv, summary.json with deadline_misses, samples_rejected, latency_us_p50/p99,
+// plots), plus supervisor.json (children, exits, faults), then stops every child.
+
+#include "flock/common/dds/cli.hpp"
+#include "flock/common/dds/run_shell.hpp"
+
+#include <string>
+#include <vector>
+
+namespace flock::swarm {
+
+struct Fault {
+  double t_s = 0.0;
+  std::string action;  ///< kill | restart | drop-pose
+  int id = 0;
+  bool done = false;
+};
+
+struct SwarmOptions {
+  dds::CommonOptions common;
+  int vehicles = 7;
+  double duration_s = 60.0;
+  std::string out_dir = "runs/swarm";
+  unsigned seed = 1;
+  bool plot = true;
+  std::string controller;
+  double pose_rate_hz = 0.0;
+  double start_timeout_s = 30.0;
+  std::string bin_dir;  ///< empty: next to flock-swarm
+  std::vector<std::string> faults;
+  std::vector<std::string> agent_args;  ///< extra flags for every agent
+};
+
+/// Parses "T:ACTION:ID".
+std::expected<Fault, std::string> parse_fault(const std::string& text);
+
+int run_swarm(const SwarmOptions& options, dds::StopSignal& stop);
+
+}  // namespace flock::swarm

@@ -1,0 +1,28 @@
+// flock-swarm: sim, leader and N−1 agents as separate processes, supervised and monitored.
+#include "flock/swarm/swarm_app.hpp"
+
+#include <CLI/CLI.hpp>
+
+int main(int argc, char** argv) {
+  CLI::App app{"flock-swarm: a whole simulated swarm on this host, one process per vehicle"};
+  flock::swarm::SwarmOptions o;
+  flock::dds::add_common_options(app, o.common);
+  app.add_option("--vehicles", o.vehicles, "Vehicles, leader included")->capture_default_str()->check(CLI::Range(2, 200));
+  app.add_option("--duration", o.duration_s, "Seconds of flight after START")->capture_default_str();
+  app.add_option("--out", o.out_dir, "Run folder")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the start positions")->capture_default_str();
+  app.add_option("--controller", o.controller, "mrf or vasarhelyi (default: the preset's)");
+  app.add_option("--pose-rate-hz", o.pose_rate_hz, "Sim pose rate (0: one per control period)");
+  app.add_option("--start-timeout-s", o.start_timeout_s, "Wait this long for every vehicle before START")
+      ->capture_default_str();
+  app.add_option("--bin-dir", o.bin_dir, "Where flock-sim/-leader/-agent live (default: next to flock-swarm)");
+  app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
+  app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
+  bool no_plot = false;
+  app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
+  CLI11_PARSE(app, argc, argv);
+  o.plot = !no_plot;
+  flock::dds::StopSignal stop;
+  flock::dds::install_stop_handlers(stop);
+  return flock::swarm::run_swarm(o, stop);
+}

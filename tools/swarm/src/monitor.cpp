@@ -1,0 +1,156 @@
+#include "flock/swarm/monitor.hpp"
+
+#include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/convert.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flock::swarm {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
+    : preset_(preset), recorder_(std::move(info)), log_(dds::make_logger("monitor")) {}
+
+Monitor::~Monitor() { participant_.reset(); }
+
+std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds::ParticipantOptions& dds,
+                                                                       const config::Preset& preset,
+                                                                       common::RunInfo info) {
+  std::unique_ptr<Monitor> self(new Monitor(preset, std::move(info)));
+  auto participant = dds::Participant::create(dds);
+  if (!participant) return std::unexpected(participant.error());
+  self->participant_ = std::move(*participant);
+  Monitor* raw = self.get();
+  const double deadline_s = 3.0 * preset.mrf.period_s;
+
+  dds::ReaderCallbacks<msg::UavState> state_cb;
+  state_cb.on_sample = [raw](const msg::UavState& s, const auto&) {
+    const double now = dds::mono_now_s();
+    std::lock_guard lock(raw->mutex_);
+    raw->seen_[s.id()] = Seen{s, now};
+  };
+  state_cb.on_deadline_missed = [raw](const auto& s) {
+    std::lock_guard lock(raw->mutex_);
+    raw->own_deadline_misses_ += s.total_count_change;
+  };
+  if (auto r = self->participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
+    return std::unexpected(r.error());
+  }
+  dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
+  cmd_cb.on_sample = [raw](const msg::VelocityCommand& c, const auto&) {
+    if (c.pose_stamp_ns() <= 0 || c.stamp_ns() < c.pose_stamp_ns()) return;
+    const double us = static_cast<double>(c.stamp_ns() - c.pose_stamp_ns()) * 1e-3;
+    std::lock_guard lock(raw->mutex_);
+    if (raw->latency_us_.size() < 2'000'000) raw->latency_us_.push_back(us);
+  };
+  if (auto r = self->participant_->make_reader<msg::VelocityCommand>(cmd_cb, dds::with_deadline(deadline_s)); !r) {
+    return std::unexpected(r.error());
+  }
+  auto mw = self->participant_->make_writer<msg::MissionCommand>();
+  if (!mw) return std::unexpected(mw.error());
+  self->mission_writer_ = *mw;
+  auto xw = self->participant_->make_writer<msg::SwarmMetrics>();
+  if (!xw) return std::unexpected(xw.error());
+  self->metrics_writer_ = *xw;
+  return self;
+}
+
+bool Monitor::send_mission(dds::Mission mission, std::uint32_t target_id) {
+  msg::MissionCommand m;
+  m.target_id(target_id);
+  m.kind(dds::to_msg(mission));
+  m.stamp_ns(dds::wall_now_ns());
+  m.seq(++mission_seq_);
+  log_->info("mission {} to {}", dds::to_string(mission), target_id == 0 ? std::string("all") : std::to_string(target_id));
+  return mission_writer_.write(m);
+}
+
+int Monitor::vehicles_alive(double now_s) const {
+  std::lock_guard lock(mutex_);
+  int n = 0;
+  for (const auto& [id, s] : seen_) n += now_s - s.rx_s <= 1.0 ? 1 : 0;
+  return n;
+}
+
+void Monitor::sample(double t_s, double now_s) {
+  std::vector<common::RecordedVehicle> frame;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, s] : seen_) {
+      if (now_s - s.rx_s > 0.5) continue;
+      common::RecordedVehicle v;
+      v.state = dds::to_core(s.state, false);
+      v.mode = std::string(dds::to_string(dds::from_msg(s.state.mode())));
+      for (auto n : s.state.neighbour_ids()) v.neighbour_ids.push_back(static_cast<int>(n));
+      frame.push_back(std::move(v));
+    }
+  }
+  if (frame.empty()) return;
+  recorder_.record(t_s, frame);
+  const auto& m = recorder_.last_metrics();
+  msg::SwarmMetrics out;
+  out.stamp_ns(dds::wall_now_ns());
+  out.t_s(t_s);
+  out.vehicles(static_cast<std::uint32_t>(frame.size()));
+  out.order(m.order);
+  out.d_min_m(m.d_min_m);
+  out.d_avg_m(m.d_avg_m);
+  out.d_max_m(m.d_max_m);
+  double effort = 0;
+  int followers = 0;
+  for (const auto& v : frame) {
+    if (v.state.role == core::Role::kLeader) continue;
+    effort += v.state.last_input_mps2.norm();
+    ++followers;
+  }
+  out.effort_mps2(followers ? effort / followers : 0.0);
+  out.unsafe_count(m.unsafe ? 1 : 0);
+  metrics_writer_.write(out);
+}
+
+Progress Monitor::progress(double now_s) const {
+  Progress p;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, s] : seen_) {
+      if (now_s - s.rx_s > 1.0) {
+        ++p.modes["LOST"];
+        continue;
+      }
+      ++p.modes[std::string(dds::to_string(dds::from_msg(s.state.mode())))];
+      ++p.vehicles;
+    }
+  }
+  if (recorder_.steps() > 0) {
+    p.have_metrics = true;
+    p.order = recorder_.last_metrics().order;
+    p.d_min_m = recorder_.last_metrics().d_min_m;
+  }
+  return p;
+}
+
+std::map<std::string, double> Monitor::extras() const {
+  std::lock_guard lock(mutex_);
+  double misses = static_cast<double>(own_deadline_misses_);
+  double rejected = 0;
+  for (const auto& [id, s] : seen_) {
+    misses += s.state.deadline_misses();
+    rejected += s.state.samples_rejected();
+  }
+  return {{"deadline_misses", misses},
+          {"samples_rejected", rejected},
+          {"latency_us_p50", percentile(latency_us_, 0.50)},
+          {"latency_us_p99", percentile(latency_us_, 0.99)},
+          {"latency_samples", static_cast<double>(latency_us_.size())}};
+}
+
+}  // namespace flock::swarm

@@ -1,0 +1,125 @@
+#include "flock/swarm/supervisor.hpp"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+namespace flock::swarm {
+
+std::string self_dir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
+
+Supervisor::Supervisor(std::string bin_dir, std::string log_dir, std::shared_ptr<spdlog::logger> log)
+    : bin_dir_(std::move(bin_dir)), log_dir_(std::move(log_dir)), log_(std::move(log)) {}
+
+Supervisor::~Supervisor() { stop_all(1.0); }
+
+bool Supervisor::start(const ChildSpec& spec) {
+  const std::string exe = bin_dir_ + "/" + spec.binary;
+  if (::access(exe.c_str(), X_OK) != 0) {
+    log_->error("cannot start {}: {} is not an executable", spec.name, exe);
+    return false;
+  }
+  const std::string log_path = log_dir_ + "/" + spec.name + ".log";
+  std::vector<std::string> argv_s{exe};
+  argv_s.insert(argv_s.end(), spec.args.begin(), spec.args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    log_->error("cannot fork {}: {}", spec.name, std::strerror(errno));
+    return false;
+  }
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
+    // <fcntl.h> cannot be used here (its struct flock clashes with namespace flock).
+    if (std::freopen(log_path.c_str(), "a", stdout) != nullptr) ::dup2(STDOUT_FILENO, STDERR_FILENO);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  auto& rec = children_[spec.name];
+  rec.spec = spec;
+  rec.pid = pid;
+  rec.running = true;
+  rec.expected_exit = false;
+  ++rec.starts;
+  log_->info("started {} (pid {}), log {}", spec.name, pid, log_path);
+  return true;
+}
+
+bool Supervisor::restart(const std::string& name) {
+  auto it = children_.find(name);
+  if (it == children_.end() || it->second.running) return false;
+  return start(it->second.spec);
+}
+
+bool Supervisor::kill(const std::string& name) {
+  auto it = children_.find(name);
+  if (it == children_.end() || !it->second.running) return false;
+  it->second.expected_exit = true;
+  log_->warn("fault injection: SIGKILL {} (pid {})", name, it->second.pid);
+  return ::kill(it->second.pid, SIGKILL) == 0;
+}
+
+int Supervisor::reap() {
+  int unexpected = 0;
+  int status = 0;
+  pid_t pid;
+  while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
+    for (auto& [name, rec] : children_) {
+      if (rec.pid != pid || !rec.running) continue;
+      rec.running = false;
+      rec.last_exit = WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                                        : "signal " + std::to_string(WTERMSIG(status));
+      if (rec.expected_exit) {
+        log_->info("{} (pid {}) ended: {}", name, pid, rec.last_exit);
+      } else {
+        ++unexpected;
+        ++unexpected_;
+        log_->error("{} (pid {}) died: {}; see {}/{}.log", name, pid, rec.last_exit, log_dir_, name);
+      }
+    }
+  }
+  return unexpected;
+}
+
+void Supervisor::stop_all(double grace_s) {
+  bool any = false;
+  for (auto& [name, rec] : children_) {
+    if (!rec.running) continue;
+    rec.expected_exit = true;
+    ::kill(rec.pid, SIGTERM);
+    any = true;
+  }
+  if (!any) return;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  while (std::chrono::steady_clock::now() < until) {
+    reap();
+    bool running = false;
+    for (const auto& [name, rec] : children_) running = running || rec.running;
+    if (!running) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& [name, rec] : children_) {
+    if (!rec.running) continue;
+    log_->warn("{} (pid {}) ignored SIGTERM: SIGKILL", name, rec.pid);
+    ::kill(rec.pid, SIGKILL);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  reap();
+}
+
+}  // namespace flock::swarm

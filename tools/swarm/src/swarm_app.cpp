@@ -1,0 +1,191 @@
+#include "flock/swarm/swarm_app.hpp"
+
+#include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/status_file.hpp"
+#include "flock/swarm/monitor.hpp"
+#include "flock/swarm/supervisor.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace flock::swarm {
+namespace {
+
+std::string vehicle_name(int id) { return id == 1 ? "leader" : "agent-" + std::to_string(id); }
+
+std::vector<std::string> common_args(const dds::CommonOptions& c) {
+  std::vector<std::string> a{"--domain", std::to_string(c.domain_id), "--swarm", c.swarm, "--dds-profile",
+                             c.profile, "--log-level", c.log_level, "--preset", c.preset};
+  if (!c.profiles_file.empty()) {
+    a.push_back("--dds-profiles-file");
+    a.push_back(c.profiles_file);
+  }
+  return a;
+}
+
+void write_supervisor_json(const std::string& path, const Supervisor& sup, const std::vector<Fault>& faults,
+                           double start_wall_s, bool interrupted) {
+  std::ofstream o(path);
+  o << "{\n  \"start_wall_s\": " << fmt::format("{:.4f}", start_wall_s) << ",\n";
+  o << "  \"interrupted\": " << (interrupted ? "true" : "false") << ",\n";
+  o << "  \"unexpected_exits\": " << sup.unexpected_exits() << ",\n  \"children\": [";
+  bool first = true;
+  for (const auto& [name, rec] : sup.children()) {
+    o << (first ? "" : ",") << "\n    {\"name\": \"" << dds::json_escape(name) << "\", \"starts\": " << rec.starts
+      << ", \"last_exit\": \"" << dds::json_escape(rec.last_exit) << "\", \"expected_exit\": "
+      << (rec.expected_exit ? "true" : "false") << "}";
+    first = false;
+  }
+  o << "\n  ],\n  \"faults\": [";
+  first = true;
+  for (const auto& f : faults) {
+    o << (first ? "" : ",") << "\n    {\"t_s\": " << f.t_s << ", \"action\": \"" << f.action << "\", \"id\": " << f.id
+      << ", \"done\": " << (f.done ? "true" : "false") << "}";
+    first = false;
+  }
+  o << "\n  ]\n}\n";
+}
+
+}  // namespace
+
+std::expected<Fault, std::string> parse_fault(const std::string& text) {
+  const auto a = text.find(':');
+  const auto b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (b == std::string::npos) return std::unexpected("fault '" + text + "': expected T:ACTION:ID");
+  Fault f;
+  try {
+    f.t_s = std::stod(text.substr(0, a));
+    f.id = std::stoi(text.substr(b + 1));
+  } catch (const std::exception&) {
+    return std::unexpected("fault '" + text + "': T and ID must be numbers");
+  }
+  f.action = text.substr(a + 1, b - a - 1);
+  if (f.action != "kill" && f.action != "restart" && f.action != "drop-pose") {
+    return std::unexpected("fault '" + text + "': ACTION is kill, restart or drop-pose");
+  }
+  return f;
+}
+
+int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
+  auto dds_opts = dds::apply_common_options(o.common, "flock-swarm");
+  if (!dds_opts) return std::fprintf(stderr, "%s\n", dds_opts.error().c_str()), 2;
+  auto log = dds::make_logger("swarm");
+  auto preset = config::load_preset(o.common.preset);
+  if (!preset) return log->error("{}", preset.error().message), 2;
+  std::vector<Fault> faults;
+  for (const auto& t : o.faults) {
+    auto f = parse_fault(t);
+    if (!f) return log->error("{}", f.error()), 2;
+    if (f->id < 1 || f->id > o.vehicles) return log->error("fault '{}': no vehicle {}", t, f->id), 2;
+    faults.push_back(*f);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir + "/logs", ec);
+  std::filesystem::create_directories(o.out_dir + "/status", ec);
+  if (ec) return log->error("cannot create {}: {}", o.out_dir, ec.message()), 2;
+
+  common::RunInfo info;
+  info.controller = o.controller.empty() ? preset->controller : o.controller;
+  info.preset = preset->name;
+  info.scenario = preset->scenario.name;
+  info.seed = o.seed;
+  info.dt_s = preset->mrf.period_s;
+  info.desired_distance_m = preset->mrf.desired_distance_m();
+  info.collision_radius_m = preset->mrf.collision_radius_m;
+  auto monitor = Monitor::create(*dds_opts, *preset, info);
+  if (!monitor) return log->error("monitor: {}", monitor.error().message), 1;
+
+  Supervisor sup(o.bin_dir.empty() ? self_dir() : o.bin_dir, o.out_dir + "/logs", log);
+  const auto base = common_args(o.common);
+  const std::string status_dir = o.out_dir + "/status/";
+  {
+    ChildSpec sim{"sim", "flock-sim", base};
+    for (auto s : {"--vehicles", std::to_string(o.vehicles).c_str()}) sim.args.emplace_back(s);
+    sim.args.insert(sim.args.end(), {"--seed", std::to_string(o.seed), "--status-file", status_dir + "sim.json"});
+    if (o.pose_rate_hz > 0) sim.args.insert(sim.args.end(), {"--pose-rate-hz", std::to_string(o.pose_rate_hz)});
+    for (const auto& f : faults) {
+      if (f.action == "drop-pose") sim.args.insert(sim.args.end(), {"--drop-pose", fmt::format("{}@{}", f.id, f.t_s)});
+    }
+    if (!sup.start(sim)) return 1;
+  }
+  for (int id = 1; id <= o.vehicles && !stop.stopped(); ++id) {
+    ChildSpec c{vehicle_name(id), id == 1 ? "flock-leader" : "flock-agent", base};
+    c.args.insert(c.args.end(), {"--id", std::to_string(id), "--status-file", status_dir + vehicle_name(id) + ".json"});
+    if (id != 1) {
+      if (!o.controller.empty()) c.args.insert(c.args.end(), {"--controller", o.controller});
+      c.args.insert(c.args.end(), o.agent_args.begin(), o.agent_args.end());
+    }
+    if (!sup.start(c)) return sup.stop_all(), 1;
+  }
+
+  // Wait for every vehicle, then START.
+  const double wait0 = dds::mono_now_s();
+  while (!stop.stopped() && (*monitor)->vehicles_alive(dds::mono_now_s()) < o.vehicles) {
+    if (dds::mono_now_s() - wait0 > o.start_timeout_s) {
+      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", (*monitor)->vehicles_alive(dds::mono_now_s()),
+                o.vehicles, o.start_timeout_s);
+      break;
+    }
+    sup.reap();
+    stop.wait_for(std::chrono::milliseconds(100));
+  }
+  log->info("{} vehicles up after {:.1f} s: START", (*monitor)->vehicles_alive(dds::mono_now_s()),
+            dds::mono_now_s() - wait0);
+  (*monitor)->send_mission(dds::Mission::kStart);
+  const double start_s = dds::mono_now_s();
+  const double start_wall_s = static_cast<double>(dds::wall_now_ns()) * 1e-9;
+
+  const double dt = preset->mrf.period_s;
+  double next_sample = start_s;
+  double next_print = start_s;
+  while (!stop.stopped()) {
+    const double now = dds::mono_now_s();
+    const double t = now - start_s;
+    if (t >= o.duration_s) break;
+    if (now >= next_sample) {
+      (*monitor)->sample(t, now);
+      next_sample += dt;
+      if (next_sample < now) next_sample = now + dt;
+    }
+    for (auto& f : faults) {
+      if (f.done || t < f.t_s || f.action == "drop-pose") continue;
+      f.done = true;
+      if (f.action == "kill") sup.kill(vehicle_name(f.id));
+      else if (f.action == "restart") sup.restart(vehicle_name(f.id));
+    }
+    if (now >= next_print) {
+      sup.reap();
+      const auto p = (*monitor)->progress(now);
+      std::string modes;
+      for (const auto& [m, n] : p.modes) modes += fmt::format(" {} {}", m, n);
+      std::printf("t=%6.1f s |%s | order %s | d_min %s\n", t, modes.c_str(),
+                  p.have_metrics ? fmt::format("{:.3f}", p.order).c_str() : "-",
+                  p.have_metrics ? fmt::format("{:.3f} m", p.d_min_m).c_str() : "-");
+      std::fflush(stdout);
+      next_print += 1.0;
+    }
+    stop.wait_for(std::chrono::duration<double>(std::max(0.0, std::min(next_sample, next_print) - dds::mono_now_s())));
+  }
+  const bool interrupted = stop.stopped();
+  if (interrupted) log->warn("interrupted: writing what was recorded and stopping every process");
+  for (auto& f : faults) f.done = f.done || f.action == "drop-pose";
+
+  const auto extras = (*monitor)->extras();
+  auto written = (*monitor)->recorder().write(o.out_dir, o.plot, extras);
+  sup.reap();
+  sup.stop_all();
+  write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);
+  if (!written) return log->error("cannot write the run folder: {}", written.error()), 1;
+  const auto& s = *written;
+  log->info("run folder {}: order mean {:.3f}, d_min {:.3f} m, unsafe steps {}, latency p50/p99 {:.0f}/{:.0f} us, "
+            "deadline misses {:.0f}, rejected {:.0f}",
+            o.out_dir, s.order_mean, s.d_min_m, s.unsafe_steps, extras.at("latency_us_p50"),
+            extras.at("latency_us_p99"), extras.at("deadline_misses"), extras.at("samples_rejected"));
+  return 0;
+}
+
+}  // namespace flock::swarm
