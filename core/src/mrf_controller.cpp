@@ -182,8 +182,14 @@ ControlOutput MrfController::step(const VehicleState& self, std::span<const Vehi
   for (int a = 0; a < n_nodes; ++a) {
     heading_f[a] = nodes[a].heading.cast<float>();
     const ColF scale = nodes[a].speed_mps.cast<float>() * align_k;
-    row_scale[a] = scale.replicate(1, n_c);
-    col_scale[a] = scale.transpose().replicate(n_c, 1);
+    // Column by column: a dynamic replicate() indexes with a modulo per element (idiv), which
+    // once cost more than every exp of the step.
+    row_scale[a].resize(n_c, n_c);
+    col_scale[a].resize(n_c, n_c);
+    for (int y = 0; y < n_c; ++y) {
+      row_scale[a].col(y) = scale;
+      col_scale[a].col(y).setConstant(scale(y));
+    }
     still[a] = nodes[a].speed_mps < kTinyNorm;
   }
   thread_local ArrF dist, psi, cosang, theta;
@@ -199,14 +205,13 @@ ControlOutput MrfController::step(const VehicleState& self, std::span<const Vehi
       else
         dist = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() + dc.z() * dc.z()).sqrt();
       psi = gain_r * (-dist * inv_range_r).exp() - gain_a * (-dist * inv_range_a).exp();
-      psi = (dist < gap).select(penalty, psi);
+      psi += detail::step_below(dist, gap) * (penalty - psi);
       cosang.matrix().noalias() = heading_f[a].lazyProduct(heading_f[b].transpose());
       for (int c = 0; c < n_c; ++c) {
         if (still[a](c)) cosang.row(c).setOnes();
         if (still[b](c)) cosang.col(c).setOnes();
       }
-      cosang = cosang.max(-1.0f).min(1.0f);
-      detail::fast_acos(cosang, theta);
+      detail::fast_acos(cosang, theta);  // clamps |cos| ≤ 1 itself
       F = psi + (theta * row_scale[a]).exp();
       B = psi + (theta * col_scale[b]).exp();
     }
