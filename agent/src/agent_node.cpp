@@ -3,6 +3,7 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -121,6 +122,7 @@ void AgentNode::on_pose(const msg::MocapPose& p) {
     pose_ = p;
     pose_rx_s_ = mono_now_s();
     pose_rx_wall_s_ = wall_s();
+    if (rx_delay_us_.size() < 100000) rx_delay_us_.push_back((pose_rx_wall_s_ - stamp_s) * 1e6);
     ++pose_seq_;
   }
   if (auto* w = wake_.load()) w->notify();
@@ -346,6 +348,14 @@ void AgentNode::write_status() {
   int alive = 0;
   for (const auto& [id, o] : others_) alive += (o.alive && !o.dropped) ? 1 : 0;
   status_.set("others_alive", alive);
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return -1.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  status_.set("pose_rx_delay_us_median", median(rx_delay_us_));
+  status_.set("wake_delay_us_median", median(wake_delay_us_));
+  status_.set("step_us_median", median(step_us_));
   status_.write();
 }
 
@@ -376,7 +386,9 @@ int AgentNode::run(dds::StopSignal& stop) {
       std::optional<Outgoing> out;
       {
         std::lock_guard lock(mutex_);
+        if (triggered && wake_delay_us_.size() < 100000) wake_delay_us_.push_back((now - pose_rx_s_) * 1e6);
         out = step_locked(now, triggered);
+        if (step_us_.size() < 100000) step_us_.push_back((mono_now_s() - now) * 1e6);
         stepped_pose_seq_ = pose_seq_;
       }
       publish(std::move(out));

@@ -263,7 +263,10 @@ int SimNode::run(dds::StopSignal& stop) {
       }
     }
     last = now;
-    for (auto& p : poses) pose_writer_.write(p);
+    for (auto& p : poses) {
+      p.stamp_ns(wall_now_ns());  // each sample is stamped as it is published
+      pose_writer_.write(p);
+    }
     if (!statuses.empty()) {
       for (auto& s : statuses) status_writer_.write(s);
       write_status();

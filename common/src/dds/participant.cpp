@@ -10,6 +10,8 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
+#include <flock/msg/flock_msgsTypeObject.h>
+
 #include <cstdlib>
 #include <set>
 
@@ -51,6 +53,9 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
   const std::string file = options.profiles_file.empty() ? default_profiles_file()
                                                           : options.profiles_file;
   if (auto loaded = load_profiles_once(file); !loaded) return std::unexpected(loaded.error());
+
+  static std::once_flag type_objects;
+  std::call_once(type_objects, [] { registerflock_msgsTypes(); });  // needed by SQL content filters
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;

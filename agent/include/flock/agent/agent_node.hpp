@@ -28,6 +28,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace flock::agent {
 
@@ -111,6 +112,7 @@ class AgentNode {
   // counters
   std::uint64_t deadline_misses_ = 0;
   std::uint64_t steps_ = 0;
+  std::vector<double> rx_delay_us_, wake_delay_us_, step_us_;  ///< pose transport, wake-up, step; for the status
   double estop_latency_ms_ = -1.0;
   std::optional<std::uint32_t> duplicate_seen_;
   double t0_wall_s_ = 0.0;

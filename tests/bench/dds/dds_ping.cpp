@@ -1,0 +1,101 @@
+// flock-dds-ping: the raw Fast DDS round trip on the swarm's own types and QoS, for the system
+// benchmark. `--pong` answers every MocapPose with a VelocityCommand carrying its stamp;
+// `--ping` publishes poses at --rate-hz for --duration s and reports the round trip
+// (p50/p99, µs) as JSON on stdout. Both use the same participant factory and profiles as the nodes.
+#include "flock/common/dds/cli.hpp"
+#include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/run_shell.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace {
+double pct(std::vector<double> v, double q) {
+  if (v.empty()) return -1;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"flock-dds-ping: raw Fast DDS round trip on the swarm's types"};
+  flock::dds::CommonOptions common;
+  bool pong = false;
+  double rate_hz = 20.0, duration_s = 10.0;
+  std::uint32_t id = 250;
+  flock::dds::add_common_options(app, common);
+  app.add_flag("--pong", pong, "Answer pings (run this one first)");
+  app.add_option("--rate-hz", rate_hz)->capture_default_str();
+  app.add_option("--duration", duration_s)->capture_default_str();
+  app.add_option("--id", id, "Key used for the ping samples")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping");
+  if (!opts) return std::fprintf(stderr, "%s\n", opts.error().c_str()), 2;
+  auto p = flock::dds::Participant::create(*opts);
+  if (!p) return std::fprintf(stderr, "%s\n", p.error().message.c_str()), 1;
+  auto& participant = **p;
+  flock::dds::StopSignal stop;
+  flock::dds::install_stop_handlers(stop);
+  const std::string filter = "id = " + std::to_string(id);
+
+  if (pong) {
+    auto w = participant.make_writer<flock::msg::VelocityCommand>();
+    if (!w) return std::fprintf(stderr, "%s\n", w.error().message.c_str()), 1;
+    auto writer = *w;
+    flock::dds::ReaderCallbacks<flock::msg::MocapPose> cb;
+    cb.on_sample = [&writer, id](const flock::msg::MocapPose& s, const auto&) {
+      if (s.id() != id) return;
+      flock::msg::VelocityCommand c;
+      c.id(s.id());
+      c.pose_stamp_ns(s.stamp_ns());
+      c.stamp_ns(flock::dds::wall_now_ns());
+      writer.write(c);
+    };
+    flock::dds::EndpointOptions eo;
+    eo.content_filter = filter;
+    if (auto r = participant.make_reader<flock::msg::MocapPose>(cb, eo); !r) return 1;
+    while (!stop.wait_for(std::chrono::seconds(1))) {
+    }
+    return 0;
+  }
+
+  std::mutex m;
+  std::vector<double> rtt_us;
+  flock::dds::ReaderCallbacks<flock::msg::VelocityCommand> cb;
+  cb.on_sample = [&](const flock::msg::VelocityCommand& c, const auto&) {
+    if (c.id() != id || c.mode() != flock::msg::MODE_WAITING) return;
+    const double us = static_cast<double>(flock::dds::wall_now_ns() - c.pose_stamp_ns()) * 1e-3;
+    std::lock_guard lock(m);
+    rtt_us.push_back(us);
+  };
+  flock::dds::EndpointOptions eo;
+  eo.content_filter = filter;
+  if (auto r = participant.make_reader<flock::msg::VelocityCommand>(cb, eo); !r) return 1;
+  auto w = participant.make_writer<flock::msg::MocapPose>();
+  if (!w) return std::fprintf(stderr, "%s\n", w.error().message.c_str()), 1;
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery
+  const auto t0 = std::chrono::steady_clock::now();
+  auto next = t0;
+  long sent = 0;
+  while (!stop.stopped() && std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(duration_s)) {
+    flock::msg::MocapPose s;
+    s.id(id);
+    s.tracking_valid(true);
+    s.stamp_ns(flock::dds::wall_now_ns());
+    w->write(s);
+    ++sent;
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+    std::this_thread::sleep_until(next);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard lock(m);
+  std::printf("{\"sent\": %ld, \"received\": %zu, \"rtt_us_p50\": %.1f, \"rtt_us_p99\": %.1f, \"one_way_us_p50\": %.1f}\n",
+              sent, rtt_us.size(), pct(rtt_us, 0.5), pct(rtt_us, 0.99), pct(rtt_us, 0.5) / 2);
+  return 0;
+}

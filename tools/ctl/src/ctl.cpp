@@ -1,0 +1,294 @@
+#include "ctl.hpp"
+
+#include "flock/common/dds/cli.hpp"
+#include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/convert.hpp"
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/run_shell.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace flock::ctl {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+// Readers request a deadline of 3·Δt; a writer must offer one at least as short to be matched.
+const dds::EndpointOptions kOfferedDeadline = dds::with_deadline(0.01);
+
+std::string vec(const msg::Vector3& v) { return fmt::format("({:.3f}, {:.3f}, {:.3f})", v.x(), v.y(), v.z()); }
+std::string mode(msg::Mode m) { return std::string(dds::to_string(dds::from_msg(m))); }
+
+/// Waits until the writer's matched-reader count is >= expect, or has not changed for settle_s.
+int wait_for_readers(fdds::DataWriter* w, int expect, double max_wait_s, double settle_s = 0.7) {
+  const auto t0 = Clock::now();
+  int last = -1;
+  auto changed = t0;
+  while (true) {
+    fdds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    const int n = st.current_count;
+    if (n != last) {
+      last = n;
+      changed = Clock::now();
+    }
+    const double since = std::chrono::duration<double>(Clock::now() - changed).count();
+    const double total = std::chrono::duration<double>(Clock::now() - t0).count();
+    if ((expect > 0 && n >= expect) || (expect <= 0 && n > 0 && since >= settle_s) || total >= max_wait_s) return n;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+struct Ctx {
+  dds::CommonOptions common;
+  std::unique_ptr<dds::Participant> participant;
+  std::shared_ptr<spdlog::logger> log;
+};
+
+int connect(Ctx& c) {
+  auto o = dds::apply_common_options(c.common, "flock-ctl");
+  if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
+  c.log = dds::make_logger("ctl");
+  auto p = dds::Participant::create(*o);
+  if (!p) return c.log->error("{}", p.error().message), 1;
+  c.participant = std::move(*p);
+  return 0;
+}
+
+int send_mission(Ctx& c, dds::Mission kind, std::uint32_t id, int expect, double wait_s, const core::Vec3& jog_v,
+                 double jog_s) {
+  if (int rc = connect(c)) return rc;
+  auto w = c.participant->make_writer<msg::MissionCommand>();
+  if (!w) return c.log->error("{}", w.error().message), 1;
+  const int readers = wait_for_readers(w->raw(), expect, wait_s);
+  if (readers == 0) c.log->warn("no mission reader matched within {:.1f} s; sending anyway", wait_s);
+  msg::MissionCommand m;
+  m.target_id(id);
+  m.kind(dds::to_msg(kind));
+  m.seq(static_cast<std::uint32_t>(dds::wall_now_ns() / 1000000 & 0x7fffffff));
+  m.jog_velocity_enu_mps(dds::to_msg(jog_v));
+  m.jog_duration_s(jog_s);
+  m.stamp_ns(dds::wall_now_ns());
+  if (!w->write(m)) return c.log->error("write failed"), 1;
+  const bool acked = w->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0)) ==
+                     ReturnCode_t::RETCODE_OK;
+  std::printf("%s sent to %s; %d reader(s) matched, %s\n", std::string(dds::to_string(kind)).c_str(),
+              id == 0 ? "all" : fmt::format("vehicle {}", id).c_str(), readers,
+              acked ? "all acknowledged" : "NOT all acknowledged within 3 s");
+  return acked ? 0 : 1;
+}
+
+template <class Msg>
+int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, double duration_s) {
+  if (int rc = connect(c)) return rc;
+  std::mutex m;
+  int seen = 0;
+  dds::StopSignal stop;
+  dds::install_stop_handlers(stop);
+  dds::ReaderCallbacks<Msg> cb;
+  cb.on_sample = [&](const Msg& s, const auto&) {
+    std::lock_guard lock(m);
+    if (count > 0 && seen >= count) return;
+    std::printf("%s\n", show(s).c_str());
+    std::fflush(stdout);
+    if (++seen == count) stop.stop();
+  };
+  if (auto r = c.participant->make_reader<Msg>(cb); !r) return c.log->error("{}", r.error().message), 1;
+  stop.wait_for(std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e9));
+  return 0;
+}
+
+int status(Ctx& c, double wait_s) {
+  if (int rc = connect(c)) return rc;
+  std::mutex m;
+  std::map<std::uint32_t, msg::UavState> latest;
+  dds::ReaderCallbacks<msg::UavState> cb;
+  cb.on_sample = [&](const msg::UavState& s, const auto&) {
+    std::lock_guard lock(m);
+    latest[s.id()] = s;
+  };
+  if (auto r = c.participant->make_reader<msg::UavState>(cb); !r) return c.log->error("{}", r.error().message), 1;
+  std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+  std::lock_guard lock(m);
+  std::printf("%-4s %-8s %-10s %-14s %-28s %-24s %-8s %-8s %s\n", "id", "role", "mode", "reason", "position_enu_m",
+              "velocity_enu_mps", "misses", "rejected", "neighbours");
+  for (const auto& [id, s] : latest) {
+    std::string n;
+    for (auto x : s.neighbour_ids()) n += (n.empty() ? "" : ",") + std::to_string(x);
+    std::printf("%-4u %-8s %-10s %-14s %-28s %-24s %-8u %-8u %s\n", id, s.role() == msg::ROLE_LEADER ? "leader" : "follower",
+                mode(s.mode()).c_str(), std::string(dds::to_string(dds::from_msg(s.reason()))).c_str(),
+                vec(s.position_enu_m()).c_str(), vec(s.velocity_enu_mps()).c_str(), s.deadline_misses(),
+                s.samples_rejected(), n.c_str());
+  }
+  if (latest.empty()) std::printf("(no vehicle seen in %.1f s on domain %d, swarm '%s')\n", wait_s, c.common.domain_id,
+                                  c.common.swarm.c_str());
+  return 0;
+}
+
+int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint32_t id, int count, double rate_hz) {
+  if (int rc = connect(c)) return rc;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto bad_vec = [&](double x) {
+    msg::Vector3 v;
+    v.x(x);
+    v.y(0.0);
+    v.z(1.0);
+    return v;
+  };
+  const double value = kind == "nan" ? nan : kind == "range" ? 1e6 : 0.5;
+  const std::uint32_t sample_id = kind == "bad-id" ? 9999u : id;
+  auto wait_match = [&](fdds::DataWriter* w) { wait_for_readers(w, 0, 3.0); };
+  int sent = 0;
+  if (topic == "pose") {
+    auto w = c.participant->make_writer<msg::MocapPose>(kOfferedDeadline);
+    if (!w) return c.log->error("{}", w.error().message), 1;
+    wait_match(w->raw());
+    for (int i = 0; i < count; ++i) {
+      msg::MocapPose p;
+      p.id(sample_id);
+      p.stamp_ns(dds::wall_now_ns());
+      p.position_enu_m(bad_vec(value));
+      msg::Quaternion q;
+      q.w(1.0);
+      p.orientation(q);
+      p.tracking_valid(true);
+      sent += w->write(p) ? 1 : 0;
+      std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
+    }
+  } else if (topic == "state") {
+    auto w = c.participant->make_writer<msg::UavState>(kOfferedDeadline);
+    if (!w) return c.log->error("{}", w.error().message), 1;
+    wait_match(w->raw());
+    for (int i = 0; i < count; ++i) {
+      msg::UavState s;
+      s.id(sample_id);
+      s.role(msg::ROLE_FOLLOWER);
+      s.mode(msg::MODE_FLOCKING);
+      s.stamp_ns(dds::wall_now_ns());
+      s.position_enu_m(bad_vec(kind == "duplicate-id" ? 0.0 : value));
+      sent += w->write(s) ? 1 : 0;
+      std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
+    }
+  } else {
+    return c.log->error("inject: --topic is pose or state"), 2;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::printf("injected %d %s sample(s) of kind %s (id %u)\n", sent, topic.c_str(), kind.c_str(), sample_id);
+  return 0;
+}
+
+}  // namespace
+
+int run_ctl(int argc, char** argv) {
+  CLI::App app{"flock-ctl: mission commands, jog, echo, status and fault injection for a flock swarm"};
+  Ctx c;
+  dds::add_common_options(app, c.common);
+  app.require_subcommand(1);
+  app.fallthrough();  // common flags may follow the subcommand
+  std::uint32_t id = 0;
+  int expect = 0;
+  double wait_s = 3.0;
+  std::map<std::string, dds::Mission> missions{{"takeoff", dds::Mission::kTakeoff},
+                                               {"start", dds::Mission::kStart},
+                                               {"hold", dds::Mission::kHold},
+                                               {"land", dds::Mission::kLand},
+                                               {"estop", dds::Mission::kEmergencyStop}};
+  std::map<std::string, CLI::App*> mission_cmds;
+  for (const auto& [name, kind] : missions) {
+    auto* sub = app.add_subcommand(name, name == "estop" ? "EMERGENCY_STOP: every targeted vehicle stops, motors off"
+                                                         : std::string(dds::to_string(kind)) + " mission command");
+    sub->add_option("--id", id, "Target vehicle (0 = all)")->capture_default_str();
+    sub->add_option("--expect-readers", expect, "Send once this many mission readers matched (0: when settled)");
+    sub->add_option("--wait-s", wait_s, "Longest wait for readers")->capture_default_str();
+    mission_cmds[name] = sub;
+  }
+  double vx = 0, vy = 0, vz = 0, jog_s = 2.0;
+  auto* jog = app.add_subcommand("jog", "Hold one vehicle and fly it at a velocity for --duration s");
+  jog->add_option("--id", id, "Vehicle")->required();
+  jog->add_option("--vx", vx, "m/s, ENU")->capture_default_str();
+  jog->add_option("--vy", vy, "m/s, ENU")->capture_default_str();
+  jog->add_option("--vz", vz, "m/s, ENU")->capture_default_str();
+  jog->add_option("--duration", jog_s, "s")->capture_default_str();
+
+  std::string topic;
+  int count = 0;
+  double duration_s = 0;
+  auto* echo_cmd = app.add_subcommand("echo", "Print samples of a topic");
+  echo_cmd->add_option("topic", topic, "pose, state, velocity_command, mission_command, metrics, vehicle_status")
+      ->required();
+  echo_cmd->add_option("--count", count, "Stop after this many samples");
+  echo_cmd->add_option("--duration", duration_s, "Stop after this many seconds");
+
+  double status_wait_s = 1.5;
+  auto* status_cmd = app.add_subcommand("status", "Every vehicle's latest state");
+  status_cmd->add_option("--wait-s", status_wait_s, "Listen this long")->capture_default_str();
+
+  std::string inj_topic = "pose", inj_kind = "nan";
+  std::uint32_t inj_id = 2;
+  int inj_count = 5;
+  double inj_rate = 10;
+  auto* inject_cmd = app.add_subcommand("inject", "Publish bad samples (tests): NaN, out of range, bad or duplicate id");
+  inject_cmd->add_option("--topic", inj_topic, "pose or state")->capture_default_str();
+  inject_cmd->add_option("--kind", inj_kind, "nan, range, bad-id, duplicate-id")->capture_default_str()
+      ->check(CLI::IsMember({"nan", "range", "bad-id", "duplicate-id"}));
+  inject_cmd->add_option("--id", inj_id, "Vehicle id the samples claim")->capture_default_str();
+  inject_cmd->add_option("--count", inj_count)->capture_default_str();
+  inject_cmd->add_option("--rate-hz", inj_rate)->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  for (const auto& [name, sub] : mission_cmds) {
+    if (*sub) return send_mission(c, missions[name], id, expect, wait_s, core::Vec3::Zero(), 0.0);
+  }
+  if (*jog) return send_mission(c, dds::Mission::kJog, id, expect, wait_s, core::Vec3(vx, vy, vz), jog_s);
+  if (*status_cmd) return status(c, status_wait_s);
+  if (*inject_cmd) return inject(c, inj_topic, inj_kind, inj_id, inj_count, inj_rate);
+  if (*echo_cmd) {
+    if (topic == "pose") {
+      return echo<msg::MocapPose>(c, [](const msg::MocapPose& s) {
+        return fmt::format("pose id {} stamp {} p {} valid {}", s.id(), s.stamp_ns(), vec(s.position_enu_m()), s.tracking_valid());
+      }, count, duration_s);
+    }
+    if (topic == "state") {
+      return echo<msg::UavState>(c, [](const msg::UavState& s) {
+        return fmt::format("state id {} {} {} p {} v {} seq {}", s.id(), s.role() == msg::ROLE_LEADER ? "leader" : "follower",
+                           mode(s.mode()), vec(s.position_enu_m()), vec(s.velocity_enu_mps()), s.control_seq());
+      }, count, duration_s);
+    }
+    if (topic == "velocity_command") {
+      return echo<msg::VelocityCommand>(c, [](const msg::VelocityCommand& s) {
+        return fmt::format("command id {} {} v* {} u* {}", s.id(), mode(s.mode()), vec(s.velocity_enu_mps()),
+                           vec(s.input_ff_enu_mps2()));
+      }, count, duration_s);
+    }
+    if (topic == "mission_command") {
+      return echo<msg::MissionCommand>(c, [](const msg::MissionCommand& s) {
+        return fmt::format("mission target {} {} seq {}", s.target_id(), dds::to_string(dds::from_msg(s.kind())), s.seq());
+      }, count, duration_s);
+    }
+    if (topic == "metrics") {
+      return echo<msg::SwarmMetrics>(c, [](const msg::SwarmMetrics& s) {
+        return fmt::format("metrics t {:.2f} n {} order {:.3f} d_min {:.3f} d_avg {:.3f} d_max {:.3f} unsafe {}", s.t_s(),
+                           s.vehicles(), s.order(), s.d_min_m(), s.d_avg_m(), s.d_max_m(), s.unsafe_count());
+      }, count, duration_s);
+    }
+    if (topic == "vehicle_status") {
+      return echo<msg::VehicleStatus>(c, [](const msg::VehicleStatus& s) {
+        return fmt::format("status id {} {} battery {:.0f}% link {} commands {}", s.id(), s.bridge_state(), s.battery_pct(),
+                           s.link_ok(), s.commands_received());
+      }, count, duration_s);
+    }
+    std::fprintf(stderr, "unknown topic '%s'\n", topic.c_str());
+    return 2;
+  }
+  return 2;
+}
+
+}  // namespace flock::ctl
