@@ -5,6 +5,7 @@ add_library(flock_core STATIC
   src/mrf_params.cpp
   src/mrf_controller.cpp
   src/vasarhelyi.cpp
+  src/olfati_saber.cpp
   src/neighbours.cpp
   src/metrics.cpp
   src/leader_path.cpp

@@ -150,6 +150,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
   std::string waypoints_file;
   auto& m = p.mrf;
   auto& v = p.vasarhelyi;
+  auto& os = p.olfati;
   auto& veh = p.vehicle;
   auto& sc = p.scenario;
   auto& pa = sc.path;
@@ -192,6 +193,18 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
       {"vasarhelyi.cohesion_range_m", real(v.cohesion_range_m)},
       {"vasarhelyi.cohesion_gain_per_s", real(v.cohesion_gain_per_s)},
       {"vasarhelyi.leader_gain", real(v.leader_gain)},
+      {"olfati.desired_distance_m", real(os.desired_distance_m)},
+      {"olfati.range_ratio", real(os.range_ratio)},
+      {"olfati.sigma_epsilon", real(os.sigma_epsilon)},
+      {"olfati.bump_h", real(os.bump_h)},
+      {"olfati.phi_a", real(os.phi_a)},
+      {"olfati.phi_b", real(os.phi_b)},
+      {"olfati.gradient_gain", real(os.gradient_gain)},
+      {"olfati.consensus_gain", real(os.consensus_gain)},
+      {"olfati.leader_position_gain", real(os.leader_position_gain)},
+      {"olfati.leader_velocity_gain", real(os.leader_velocity_gain)},
+      {"olfati.max_input_mps2", real(os.max_input_mps2)},
+      {"olfati.max_speed_mps", real(os.max_speed_mps)},
       {"vehicle.kind", text(veh.kind)},
       {"vehicle.time_constant_s", real(veh.time_constant_s)},
       {"vehicle.delay_s", real(veh.delay_s)},
@@ -230,12 +243,14 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
     auto it = table.find(key);
     return it == table.end() ? 0 : it->second.line;  // -1: it came from --set
   };
-  if (p.controller != "mrf" && p.controller != "vasarhelyi")
-    return fail(origin, line_of("preset.controller"),
-                "bad value for 'preset.controller': '" + p.controller + "' (expected mrf or vasarhelyi)");
+  if (p.controller != "mrf" && p.controller != "vasarhelyi" && p.controller != "olfati-saber")
+    return fail(origin, line_of("preset.controller"), "bad value for 'preset.controller': '" + p.controller +
+                                                          "' (expected mrf, vasarhelyi or olfati-saber)");
   if (auto ok = m.validate(); !ok) return fail(origin, line_of("mrf." + ok.error().field), "mrf." + ok.error().message);
   if (auto ok = v.validate(); !ok)
     return fail(origin, line_of("vasarhelyi." + ok.error().field), "vasarhelyi." + ok.error().message);
+  if (auto ok = os.validate(); !ok)
+    return fail(origin, line_of("olfati." + ok.error().field), "olfati." + ok.error().message);
   if (auto ok = veh.validate(); !ok)
     return fail(origin, line_of("vehicle." + ok.error().field), "vehicle." + ok.error().message);
   if (sc.vehicles < 1 || sc.vehicles > 500)

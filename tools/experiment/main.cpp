@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
                "Writes timeseries.csv, summary.json (and PNG plots with --plot) into --out."};
   app.require_subcommand(1);
   flock::experiment::CommonArgs args;
-  std::string controller = "mrf", controllers = "mrf,vasarhelyi";
+  std::string controller = "mrf", controllers = "mrf,vasarhelyi,olfati-saber";
   unsigned seed = 1;
   int seeds = 10;
   auto add_common = [&](CLI::App* sub) {
@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
   };
   auto* run = app.add_subcommand("run", "Fly one seeded run of one controller");
   add_common(run);
-  run->add_option("--controller", controller, "mrf | vasarhelyi")
-      ->check(CLI::IsMember({"mrf", "vasarhelyi"}))->capture_default_str();
+  run->add_option("--controller", controller, "mrf | vasarhelyi | olfati-saber")
+      ->check(CLI::IsMember({"mrf", "vasarhelyi", "olfati-saber"}))->capture_default_str();
   run->add_option("--seed", seed, "Random seed for start positions and noise")->capture_default_str();
   auto* cmp = app.add_subcommand("compare", "Run every controller over the same seeds and compare");
   add_common(cmp);
@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
   int budget = 24;
   auto* tune = app.add_subcommand("tune", "Random-search one controller's parameters (same budget/objective for all)");
   add_common(tune);
-  tune->add_option("--controller", controller, "mrf | vasarhelyi")
-      ->check(CLI::IsMember({"mrf", "vasarhelyi"}))->capture_default_str();
+  tune->add_option("--controller", controller, "mrf | vasarhelyi | olfati-saber")
+      ->check(CLI::IsMember({"mrf", "vasarhelyi", "olfati-saber"}))->capture_default_str();
   tune->add_option("--budget", budget, "Parameter sets to try (trial 0 = the preset)")->check(CLI::Range(1, 10000))
       ->capture_default_str();
   tune->add_option("--seeds", seeds, "Seeds per parameter set")->check(CLI::Range(1, 1000));

@@ -137,3 +137,40 @@ TEST(Vasarhelyi, CohesionPullsFromBeyondItsRange) {
 
 }  // namespace
 }  // namespace flock::core
+
+#include "flock/core/olfati_saber.hpp"
+
+namespace flock::core {
+namespace {
+
+TEST(OlfatiSaber, SigmaNormAndBumpHandValues) {
+  EXPECT_NEAR(sigma_norm(Vec3(1, 0, 0), 0.1), (std::sqrt(1.1) - 1.0) / 0.1, 1e-12);  // 0.488088
+  EXPECT_DOUBLE_EQ(bump(0.1, 0.2), 1.0);
+  EXPECT_NEAR(bump(0.6, 0.2), 0.5, 1e-12);  // ½(1 + cos(π·0.4/0.8))
+  EXPECT_DOUBLE_EQ(bump(1.5, 0.2), 0.0);
+}
+
+TEST(OlfatiSaber, NavigationalFeedbackPullsTowardTheLeader) {
+  // Leader 10 m ahead at rest, far beyond the α range: u = −c1·(q_i − q_r) = 0.1·10 = 1 m/s²
+  // along +x; v* = 0 + 1·0.05 = 0.05 m/s.
+  OlfatiSaberParams p;
+  p.leader_position_gain = 0.1;
+  const auto sut = OlfatiSaberController::create(p).value();
+  VehicleState leader = at(1, 10, 0, Role::kLeader);
+  const auto out = sut.step(at(2, 0, 0), {}, leader, 0.05);
+  EXPECT_NEAR(out.velocity_cmd_mps.x(), 0.05, 1e-12);
+  EXPECT_NEAR(out.input_mps2.x(), 1.0, 1e-12);
+  p.phi_b = 1.0;  // below phi_a = 5
+  EXPECT_EQ(OlfatiSaberController::create(p).error().field, "phi_b");
+}
+
+TEST(OlfatiSaber, GradientRepelsInsideTheDesiredDistance) {
+  OlfatiSaberParams p;
+  p.consensus_gain = 0.0;
+  const auto sut = OlfatiSaberController::create(p).value();
+  const std::vector<VehicleState> nb{at(3, 0.3, 0)};  // closer than d = 0.5165 m
+  EXPECT_LT(sut.step(at(2, 0, 0), nb, std::nullopt, 0.05).velocity_cmd_mps.x(), 0.0);
+}
+
+}  // namespace
+}  // namespace flock::core

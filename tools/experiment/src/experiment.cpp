@@ -3,6 +3,7 @@
 #include "flock/core/leader_path.hpp"
 #include "flock/core/mrf_controller.hpp"
 #include "flock/core/neighbours.hpp"
+#include "flock/core/olfati_saber.hpp"
 #include "flock/core/vasarhelyi.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
@@ -27,7 +28,12 @@ std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(co
     if (!c) return std::unexpected("vasarhelyi: " + c.error().message);
     return std::make_unique<core::VasarhelyiController>(std::move(*c));
   }
-  return std::unexpected("unknown controller '" + name + "' (expected mrf or vasarhelyi)");
+  if (name == "olfati-saber") {
+    auto c = core::OlfatiSaberController::create(preset.olfati);
+    if (!c) return std::unexpected("olfati: " + c.error().message);
+    return std::make_unique<core::OlfatiSaberController>(std::move(*c));
+  }
+  return std::unexpected("unknown controller '" + name + "' (expected mrf, vasarhelyi or olfati-saber)");
 }
 
 std::expected<std::vector<core::Vec3>, std::string> start_positions(const config::Preset& preset, unsigned seed) {

@@ -25,6 +25,11 @@ struct Dim {
 /// around that scale.
 std::vector<Dim> space_of(const std::string& controller) {
   if (controller == "mrf") return {{"mrf.horizon_s", 0.15, 1.0, false}};
+  if (controller == "olfati-saber")
+    return {{"olfati.range_ratio", 1.1, 2.5, false},          {"olfati.sigma_epsilon", 0.02, 0.5, true},
+            {"olfati.bump_h", 0.05, 0.5, false},              {"olfati.phi_a", 0.5, 5.0, true},
+            {"olfati.gradient_gain", 0.1, 3.0, true},         {"olfati.consensus_gain", 0.1, 3.0, true},
+            {"olfati.leader_position_gain", 0.01, 0.5, true}, {"olfati.leader_velocity_gain", 0.1, 2.0, true}};
   return {{"vasarhelyi.flock_speed_mps", 0.1, 0.3, false},  {"vasarhelyi.repulsion_range_m", 0.3, 0.8, false},
           {"vasarhelyi.repulsion_gain_per_s", 0.2, 3.0, true}, {"vasarhelyi.friction_range_m", 0.2, 1.0, false},
           {"vasarhelyi.friction_gain", 0.05, 1.0, true},      {"vasarhelyi.friction_slack_mps", 0.0, 0.1, false},
@@ -54,8 +59,9 @@ int tune_command(const CommonArgs& args, const std::string& controller, int budg
     std::cerr << "flock-experiment: " << base.error() << "\n";
     return 2;
   }
-  if (controller != "mrf" && controller != "vasarhelyi") {
-    std::cerr << "flock-experiment: unknown controller '" << controller << "' (expected mrf or vasarhelyi)\n";
+  if (controller != "mrf" && controller != "vasarhelyi" && controller != "olfati-saber") {
+    std::cerr << "flock-experiment: unknown controller '" << controller
+              << "' (expected mrf, vasarhelyi or olfati-saber)\n";
     return 2;
   }
   const auto space = space_of(controller);

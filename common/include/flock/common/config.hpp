@@ -10,6 +10,7 @@
 
 #include "flock/core/leader_path.hpp"
 #include "flock/core/mrf_params.hpp"
+#include "flock/core/olfati_saber.hpp"
 #include "flock/core/vasarhelyi.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
@@ -56,9 +57,10 @@ struct ScenarioParams {
 
 struct Preset {
   std::string name;
-  std::string controller = "mrf";      ///< default controller: mrf | vasarhelyi
+  std::string controller = "mrf";      ///< default controller: mrf | vasarhelyi | olfati-saber
   core::MrfParams mrf;
   core::VasarhelyiParams vasarhelyi;
+  core::OlfatiSaberParams olfati;
   sim::VehicleModelParams vehicle;
   ScenarioParams scenario;
   FailsafeParams failsafe;
