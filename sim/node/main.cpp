@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "Seed of the start positions and model noise")->capture_default_str();
   app.add_option("--pose-rate-hz", options.pose_rate_hz, "Pose rate (0: one per control period)");
   app.add_option("--drop-pose", drops, "Fault injection ID@T: stop ID's poses T s after START");
+  app.add_option("--land-after-no-command-s", options.land_after_no_command_s,
+                 "A vehicle whose commands stopped this long lands")->capture_default_str();
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   CLI11_PARSE(app, argc, argv);
 

@@ -165,7 +165,13 @@ void SimNode::step(double now_s, double dt_s) {
       continue;
     }
     if (v.landed) continue;
-    if (fresh && (mode == msg::MODE_LANDING || mode == msg::MODE_LANDED)) {
+    const bool abandoned = v.command_rx_s && now_s - *v.command_rx_s > options_.land_after_no_command_s;
+    if (abandoned && !v.abandoned) {
+      v.abandoned = true;
+      log_->warn("vehicle {}: no velocity command for {:.1f} s: landing", v.id, now_s - *v.command_rx_s);
+    }
+    if (!abandoned) v.abandoned = false;
+    if (abandoned || (fresh && (mode == msg::MODE_LANDING || mode == msg::MODE_LANDED))) {
       cmd = core::Vec3(0, 0, -options_.land_speed_mps);
       if (v.model->position_m().z() <= 0.0) {
         core::Vec3 p = v.model->position_m();
@@ -181,6 +187,11 @@ void SimNode::step(double now_s, double dt_s) {
     }
     if (!fresh && v.command_rx_s && v.last_mode != msg::MODE_WAITING) {
       log_->warn("vehicle {}: no velocity command for {:.2f} s: hovering", v.id, now_s - *v.command_rx_s);
+    }
+    if (abandoned) {
+      v.model->set_velocity_command(cmd, now_s - t0_s_);
+      v.model->advance(now_s - t0_s_, dt_s);
+      continue;
     }
     v.last_mode = mode;
     v.model->set_velocity_command(cmd, now_s - t0_s_);

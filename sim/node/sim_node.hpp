@@ -2,7 +2,7 @@
 // flock-sim: stands in for the hardware of N vehicles. It integrates one vehicle model per id
 // (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate and
 // its VehicleStatus at 2 Hz, and applies the latest VelocityCommand of each id. A vehicle with no
-// command for command_timeout_s hovers; a command in mode LANDING makes it descend and land; an
+// command for command_timeout_s hovers, and lands after land_after_no_command_s; a command in mode LANDING makes it descend and land; an
 // EMERGENCY_STOP mission (or a command in mode EMERGENCY) stops it at once and drops it to the
 // ground with the motors off. Vehicle 1 starts at the leader path's start point, the others like
 // the experiment scenario (preset box, minimum spacing, --seed). Fault hook for tests:
@@ -34,6 +34,7 @@ struct SimOptions {
   std::map<int, double> drop_pose_after_start_s;  ///< id -> seconds after START
   std::string status_file;
   double land_speed_mps = 0.5;
+  double land_after_no_command_s = 5.0;  ///< commands stopped this long: land (a bridge does the same)
 };
 
 class SimNode {
@@ -52,6 +53,7 @@ class SimNode {
     bool landed = false;
     bool motors_off = false;
     bool pose_dropped = false;
+    bool abandoned = false;
     std::uint64_t commands = 0;
     msg::Mode last_mode = msg::MODE_WAITING;
   };

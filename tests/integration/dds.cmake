@@ -1,0 +1,21 @@
+# DDS integration tests: real processes on loopback DDS, one domain id each; they load the CPU,
+# so they run serially. Each asserts on the files the processes write.
+set(FLOCK_DDS_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/dds)
+set(FLOCK_DDS_IT_TESTS
+  swarm_forms:120
+  kill_agent:110
+  leader_restart:110
+  pose_loss:80
+  estop:80
+  bad_samples:80
+  duplicate_id:60
+)
+foreach(entry ${FLOCK_DDS_IT_TESTS})
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 timeout_s)
+  add_test(NAME dds_${name}
+    COMMAND bash ${FLOCK_DDS_IT_DIR}/${name}.sh $<TARGET_FILE_DIR:flock-swarm>
+            ${CMAKE_CURRENT_BINARY_DIR}/dds_${name})
+  set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
+endforeach()

@@ -1,0 +1,51 @@
+# Shared helpers of the DDS integration tests (sourced). Each test runs real processes on
+# loopback DDS in its own domain and asserts on the files they write (summary.json, status/*.json,
+# supervisor.json, logs). Expected values come from the issue and the architecture, not the code.
+set -euo pipefail
+BIN="${1:?usage: $0 BIN_DIR WORK_DIR}"
+WORK="${2:?usage: $0 BIN_DIR WORK_DIR}"
+SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
+rm -rf "$WORK"
+mkdir -p "$WORK"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]:-}"; do
+    [ -n "$p" ] && kill "$p" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# json FILE KEY: prints a top-level value of a JSON file.
+json() { python3 -c 'import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print("null" if v is None else v)' "$1" "$2"; }
+
+# check PYTHON_EXPR MESSAGE: evaluates with `s` = summary.json, `sup` = supervisor.json,
+# `st(name)` = status/NAME.json, `fs` = failsafe params of the preset.
+check() {
+  python3 - "$WORK/run" "$SRC" "$1" "$2" <<'PY'
+import json, os, sys, configparser
+run, src, expr, msg = sys.argv[1:5]
+def load(p):
+    with open(p) as f: return json.load(f)
+s = load(os.path.join(run, "summary.json")) if os.path.exists(os.path.join(run, "summary.json")) else {}
+sup = load(os.path.join(run, "supervisor.json")) if os.path.exists(os.path.join(run, "supervisor.json")) else {}
+def st(name): return load(os.path.join(run, "status", name + ".json"))
+def events(name): return [e["text"] for e in st(name)["events"]]
+def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
+# Failsafe times: architecture defaults (config.hpp FailsafeParams) unless the preset sets them.
+fs = {"pose_timeout_s": 0.1, "land_after_s": 0.5, "leader_timeout_s": 0.3, "neighbour_timeout_s": 0.15}
+cp = configparser.ConfigParser(inline_comment_prefixes="#")
+cp.read(os.path.join(src, "config", "presets", os.environ.get("PRESET", "paper-tuned") + ".conf"))
+if cp.has_section("failsafe"):
+    for k in fs:
+        if cp.has_option("failsafe", k): fs[k] = float(cp.get("failsafe", k))
+def rows():
+    import csv
+    with open(os.path.join(run, "timeseries.csv")) as f: return list(csv.DictReader(f))
+ok = eval(expr)
+print(("ok:   " if ok else "FAIL: ") + msg + "   [" + expr + "]")
+sys.exit(0 if ok else 1)
+PY
+}
