@@ -210,6 +210,10 @@
     </data_reader>
     <!-- MissionCommand: operator -> everyone; reliable so no stop is lost, transient-local so a restarted node learns the current mission -->
     <data_writer profile_name="mission_command_writer">
+      <!-- heartbeats every 50 ms so that a lost sample is repaired, and acknowledged, quickly -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
       </topic>

@@ -22,5 +22,5 @@ check "all(st('agent-%d' % i)['rejected_bad-id'] >= 1 for i in (2,3,4,5))" "agen
 check "st('agent-5')['rejected_duplicate-id'] >= 1 and all(st('agent-%d' % i)['rejected_duplicate-id'] >= 1 for i in (2,3,4))" "the duplicate id was rejected"
 check "log('agent-3').count('rejected pose sample (id 3): not-finite') == 1" "logged once, counted after"
 check "s['samples_rejected'] >= 5" "the summary counts the rejections"
-check "all(r['px'] not in ('nan', '-nan') for r in rows())" "no NaN reached the flight"
+check "all(r['px_m'] not in ('nan', '-nan') for r in rows())" "no NaN reached the flight"
 check "s['unsafe_steps'] == 0 and all(st('agent-%d' % i)['mode'] == 'FLOCKING' for i in (2,3,4,5))" "the flight went on"

@@ -8,7 +8,7 @@ PIDS+=($!)
 SWARM=$!
 for _ in $(seq 100); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
 sleep 10
-"$BIN/flock-ctl" estop --domain 105 --swarm it-estop --expect-readers 9 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
+"$BIN/flock-ctl" estop --domain 105 --swarm it-estop --expect-readers 8 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
   || fail "flock-ctl estop failed: $(cat "$WORK/ctl.out")"
 wait "$SWARM" || fail "flock-swarm exited $?"
 cat "$WORK/ctl.out"

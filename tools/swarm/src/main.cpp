@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("--bin-dir", o.bin_dir, "Where flock-sim/-leader/-agent live (default: next to flock-swarm)");
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
+  app.add_flag("--attach", o.attach, "Start no process: monitor a swarm started elsewhere, send START, record");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
   CLI11_PARSE(app, argc, argv);

@@ -102,7 +102,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   Supervisor sup(o.bin_dir.empty() ? self_dir() : o.bin_dir, o.out_dir + "/logs", log);
   const auto base = common_args(o.common);
   const std::string status_dir = o.out_dir + "/status/";
-  {
+  if (!o.attach) {
     ChildSpec sim{"sim", "flock-sim", base};
     for (auto s : {"--vehicles", std::to_string(o.vehicles).c_str()}) sim.args.emplace_back(s);
     sim.args.insert(sim.args.end(), {"--seed", std::to_string(o.seed), "--status-file", status_dir + "sim.json"});
@@ -112,7 +112,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
     }
     if (!sup.start(sim)) return 1;
   }
-  for (int id = 1; id <= o.vehicles && !stop.stopped(); ++id) {
+  for (int id = 1; id <= o.vehicles && !stop.stopped() && !o.attach; ++id) {
     ChildSpec c{vehicle_name(id), id == 1 ? "flock-leader" : "flock-agent", base};
     c.args.insert(c.args.end(), {"--id", std::to_string(id), "--status-file", status_dir + vehicle_name(id) + ".json"});
     if (id != 1) {

@@ -35,6 +35,7 @@ struct SwarmOptions {
   std::string bin_dir;  ///< empty: next to flock-swarm
   std::vector<std::string> faults;
   std::vector<std::string> agent_args;  ///< extra flags for every agent
+  bool attach = false;  ///< monitor only: the processes run elsewhere (other hosts, by hand)
 };
 
 /// Parses "T:ACTION:ID".

@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""System benchmark of the DDS swarm (not a ctest test; run by hand, a few minutes).
+
+For each swarm size it runs `flock-swarm` (sim, leader and N-1 agent processes on loopback DDS)
+and, in the same run and on the same domain (another partition), `flock-dds-ping` for the raw
+Fast DDS round trip on the same types and profile. It samples CPU (utime+stime over the steady
+window) and RSS (VmRSS) of every agent process from /proc, and takes the pose->command latency
+p50/p99 and the deadline misses from the run's summary.json. Results go to one JSON file.
+
+Targets (issue): latency p99 <= 2 ms at 7 agents, no deadline misses at 20 agents at dt = 0.05 s,
+RSS <= 40 MB per agent.
+
+usage: system_bench.py BIN_DIR [--sizes 7 20 50] [--duration 30] [--out FILE]
+"""
+import argparse, json, os, re, subprocess, sys, tempfile, time
+
+HZ = os.sysconf("SC_CLK_TCK")
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def children(pid):
+    try:
+        out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True, text=True).stdout
+    except OSError:
+        return []
+    return [int(x) for x in out.split()]
+
+
+def proc_sample(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        cpu_s = (int(fields[11]) + int(fields[12])) / HZ
+        with open(f"/proc/{pid}/status") as f:
+            rss_kb = int(re.search(r"VmRSS:\s+(\d+)", f.read()).group(1))
+        with open(f"/proc/{pid}/cmdline") as f:
+            cmd = f.read().split("\0")
+        return cpu_s, rss_kb, cmd
+    except (OSError, AttributeError, IndexError):
+        return None
+
+
+def bench_preset(n, tmp):
+    """paper-tuned with a start box wide enough for n vehicles at 0.6 m spacing."""
+    lines = open(os.path.join(SRC, "config", "presets", "paper-tuned.conf")).read().splitlines()
+    keep, section = [], ""
+    for line in lines:
+        s = line.strip()
+        if s.startswith("["):
+            section = s.strip("[]")
+        key = s.split("=")[0].strip()
+        if section == "scenario" and key in ("init_box_m", "init_min_spacing_m"):
+            continue
+        keep.append(line)
+    box = max(3.0, 0.9 * n ** 0.5)
+    keep += ["", "[scenario]", f"init_box_m = {box:.2f}", "init_min_spacing_m = 0.6"]
+    path = os.path.join(tmp, f"bench-{n}.conf")
+    open(path, "w").write("\n".join(keep) + "\n")
+    return path
+
+
+def run_size(bin_dir, n, duration, domain, tmp):
+    out_dir = os.path.join(tmp, f"swarm-{n}")
+    preset = bench_preset(n, tmp)
+    common = ["--domain", str(domain), "--log-level", "warn"]
+    swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
+                              "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "60",
+                              "--swarm", "bench"] + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    pong = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--pong", "--swarm", "bench-ping"] + common,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    lines = []
+    t_start = None
+    while swarm.poll() is None:
+        line = swarm.stdout.readline()
+        if not line:
+            break
+        lines.append(line)
+        if t_start is None and "START" in line:
+            t_start = time.time()
+            break
+    # Steady window: from 5 s after START to 5 s before the end.
+    time.sleep(5)
+    ping = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--swarm", "bench-ping", "--rate-hz", "20",
+                             "--duration", str(max(5, duration - 14))] + common, stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, text=True)
+    before = {p: proc_sample(p) for p in children(swarm.pid)}
+    t0 = time.time()
+    time.sleep(max(5, duration - 12))
+    after = {p: proc_sample(p) for p in children(swarm.pid)}
+    window = time.time() - t0
+    ping_out, _ = ping.communicate(timeout=60)
+    rest, _ = swarm.communicate(timeout=duration + 120)
+    lines.append(rest)
+    pong.terminate()
+    pong.wait(timeout=10)
+    agents = []
+    for p, a in after.items():
+        b = before.get(p)
+        if not a or not b or "flock-agent" not in a[2][0]:
+            continue
+        agents.append({"cpu_pct": 100.0 * (a[0] - b[0]) / window, "rss_mb": a[1] / 1024.0})
+    summary = json.load(open(os.path.join(out_dir, "summary.json")))
+    try:
+        raw = json.loads(ping_out.strip().splitlines()[-1])
+    except (IndexError, json.JSONDecodeError):
+        raw = {}
+    mean = lambda xs: sum(xs) / len(xs) if xs else None
+    return {
+        "vehicles": n,
+        "agent_processes": n - 1,
+        "dt_s": summary.get("dt_s"),
+        "duration_s": duration,
+        "latency_us_p50": summary.get("latency_us_p50"),
+        "latency_us_p99": summary.get("latency_us_p99"),
+        "latency_samples": summary.get("latency_samples"),
+        "raw_dds_rtt_us_p50": raw.get("rtt_us_p50"),
+        "raw_dds_rtt_us_p99": raw.get("rtt_us_p99"),
+        "raw_dds_one_way_us_p50": raw.get("one_way_us_p50"),
+        "deadline_misses": summary.get("deadline_misses"),
+        "samples_rejected": summary.get("samples_rejected"),
+        "order_mean": summary.get("order_mean"),
+        "d_min_m": summary.get("d_min_m"),
+        "unsafe_steps": summary.get("unsafe_steps"),
+        "agent_cpu_pct_mean": mean([a["cpu_pct"] for a in agents]),
+        "agent_cpu_pct_max": max([a["cpu_pct"] for a in agents], default=None),
+        "agent_rss_mb_mean": mean([a["rss_mb"] for a in agents]),
+        "agent_rss_mb_max": max([a["rss_mb"] for a in agents], default=None),
+        "agents_sampled": len(agents),
+        "load_avg_1min_end": os.getloadavg()[0],
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("bin_dir")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[7, 20, 50])
+    ap.add_argument("--duration", type=float, default=30.0)
+    ap.add_argument("--domain", type=int, default=140)
+    ap.add_argument("--out", default="system_bench.json")
+    a = ap.parse_args()
+    results = []
+    with tempfile.TemporaryDirectory(prefix="flock-bench-") as tmp:
+        for n in a.sizes:
+            print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
+            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp)
+            print(json.dumps(r), flush=True)
+            results.append(r)
+    doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
+           "targets": {"latency_us_p99_at_7": 2000, "deadline_misses_at_20": 0, "rss_mb_per_agent": 40},
+           "runs": results}
+    with open(a.out, "w") as f:
+        json.dump(doc, f, indent=2)
+    print("wrote", a.out)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,272 @@
+// Both bridge executables on loopback DDS with fake hardware: flock-mocap-bridge turns a fake
+// Motive's real NatNet 3.0 frames into ENU pose samples, and flock-tello-bridge turns DDS
+// mission/velocity commands into Tello SDK commands for a fake Tello and its state into
+// vehicle status. Each test runs the real binary as a child process on its own DDS domain.
+
+#include "flock/common/dds/participant.hpp"
+#include "flock/udp/udp_socket.hpp"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace flock {
+namespace {
+
+constexpr std::uint32_t kLoopback = 0x7F000001;
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int test_domain() { return 150 + static_cast<int>(::getpid() % 80); }
+
+std::vector<std::byte> read_testdata(const std::string& name) {
+  const char* env = std::getenv("FLOCK_TESTDATA_DIR");
+  const std::string dir = env != nullptr && *env != '\0' ? env : FLOCK_NATNET_TESTDATA_DIR;
+  std::ifstream in(dir + "/" + name, std::ios::binary);
+  std::vector<char> c((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::byte> out(c.size());
+  std::memcpy(out.data(), c.data(), c.size());
+  return out;
+}
+
+/// A child process, stopped with SIGTERM (then SIGKILL) when it goes out of scope.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  [[nodiscard]] bool started() const { return pid_ > 0; }
+  /// SIGTERM, wait up to 5 s, then SIGKILL. Returns the exit status (or -1).
+  int stop() {
+    if (pid_ <= 0) return status_;
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 500; ++i) {
+      int st = 0;
+      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+        pid_ = -1;
+        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        return status_;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+    return status_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+std::unique_ptr<dds::Participant> participant(const std::string& name) {
+  dds::ParticipantOptions o;
+  o.domain_id = test_domain();
+  o.swarm = "bridges-test";
+  o.node_name = name;
+  auto p = dds::Participant::create(o);
+  if (!p) ADD_FAILURE() << p.error().message;
+  return p ? std::move(*p) : nullptr;
+}
+
+std::vector<std::string> common_flags() {
+  return {"--domain", std::to_string(test_domain()), "--swarm", "bridges-test", "--log-level", "warn"};
+}
+
+TEST(BridgesDds, MocapBridgePublishesEnuPosesFromNatNetFrames) {
+  auto motive = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
+  auto sut_args = std::vector<std::string>{FLOCK_MOCAP_BRIDGE_EXE, "--server-ip", "127.0.0.1", "--local-ip", "127.0.0.1",
+                                           "--command-port", std::to_string(motive.local_endpoint().port),
+                                           "--unicast", "--body", "2:3"};
+  for (auto& f : common_flags()) sut_args.push_back(f);
+  auto dds = participant("bridges-test-mocap");
+  ASSERT_TRUE(dds);
+  std::mutex mutex;
+  std::vector<msg::MocapPose> poses;
+  dds::ReaderCallbacks<msg::MocapPose> cb;
+  cb.on_sample = [&](const msg::MocapPose& p, const auto&) {
+    std::lock_guard lock(mutex);
+    poses.push_back(p);
+  };
+  auto reader = dds->make_reader<msg::MocapPose>(cb);
+  ASSERT_TRUE(reader.has_value());
+  const auto server_info = read_testdata("serverinfo_packet_v3.bin");
+  const auto frame = read_testdata("mocapframe_packet_v3.bin");
+
+  Child sut(sut_args);
+  ASSERT_TRUE(sut.started());
+  std::optional<udp::Endpoint> client;
+  std::vector<std::byte> buf(2048);
+  const double end = now_s() + 15.0;
+  while (now_s() < end) {
+    while (auto got = motive.receive(buf, 5).value()) {
+      if (std::to_integer<int>(buf[0]) == 0) (void)motive.send_to(server_info, got->from);
+      client = got->from;
+    }
+    if (client) (void)motive.send_to(frame, *client);
+    std::lock_guard lock(mutex);
+    if (poses.size() >= 5) break;
+  }
+
+  std::lock_guard lock(mutex);
+  ASSERT_GE(poses.size(), 5U);
+  const msg::MocapPose& p = poses.back();
+  EXPECT_EQ(p.id(), 3U);
+  EXPECT_TRUE(p.tracking_valid());
+  // protocols.md rigid body 2, Y-up (0.1744466, 1.4471314, -0.7343040) -> ENU (x, -z, y).
+  EXPECT_NEAR(p.position_enu_m().x(), 0.1744466, 1e-6);
+  EXPECT_NEAR(p.position_enu_m().y(), 0.7343040, 1e-6);
+  EXPECT_NEAR(p.position_enu_m().z(), 1.4471314, 1e-6);
+  // Quaternion (-0.05459423, 0.5099482, 0.04370357, -0.8573577) -> (qx, -qz, qy, qw), unit norm.
+  EXPECT_NEAR(p.orientation().x(), -0.05459423, 1e-5);
+  EXPECT_NEAR(p.orientation().y(), -0.04370357, 1e-5);
+  EXPECT_NEAR(p.orientation().z(), 0.5099482, 1e-5);
+  EXPECT_NEAR(p.orientation().w(), -0.8573577, 1e-5);
+}
+
+/// Fake Tello on 127.0.0.2: answers every replied command with "ok", records everything.
+class FakeTello {
+ public:
+  FakeTello() : sock_(udp::UdpSocket::open(udp::Endpoint{0x7F000002, 0}).value()) {}
+  void pump() {
+    std::vector<std::byte> buf(2048);
+    while (auto got = sock_.receive(buf, 2).value()) {
+      const std::string text(reinterpret_cast<const char*>(buf.data()), got->bytes);
+      std::lock_guard lock(mutex_);
+      heard_.push_back(text);
+      bridge_ = got->from;
+      if (!text.starts_with("rc ")) (void)sock_.send_to("ok\r\n", got->from);
+    }
+  }
+  void send_state(std::string_view text, std::uint16_t port) {
+    (void)sock_.send_to(text, udp::Endpoint{kLoopback, port});
+  }
+  [[nodiscard]] std::vector<std::string> heard() {
+    std::lock_guard lock(mutex_);
+    return heard_;
+  }
+  [[nodiscard]] bool has(std::string_view text) {
+    const auto h = heard();
+    return std::find(h.begin(), h.end(), text) != h.end();
+  }
+  [[nodiscard]] std::uint16_t port() const { return sock_.local_endpoint().port; }
+
+ private:
+  udp::UdpSocket sock_;
+  std::mutex mutex_;
+  std::vector<std::string> heard_;
+  udp::Endpoint bridge_;
+};
+
+TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
+  FakeTello tello;
+  std::uint16_t state_port = 0;
+  {
+    auto probe = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
+    state_port = probe.local_endpoint().port;
+  }
+  auto sut_args = std::vector<std::string>{FLOCK_TELLO_BRIDGE_EXE, "--drone", "2=127.0.0.2", "--tello-port",
+                                           std::to_string(tello.port()), "--state-port", std::to_string(state_port),
+                                           "--local-ip", "127.0.0.1", "--speed-cm-s", "50", "--land-after-s", "1.0"};
+  for (auto& f : common_flags()) sut_args.push_back(f);
+  auto dds = participant("bridges-test-tello");
+  ASSERT_TRUE(dds);
+  auto mission = dds->make_writer<msg::MissionCommand>().value();
+  auto pose = dds->make_writer<msg::MocapPose>().value();
+  // The bridge's reader requests a deadline of 3 control periods; the writer must offer less.
+  auto velocity = dds->make_writer<msg::VelocityCommand>(dds::with_deadline(0.1)).value();
+  std::atomic<double> battery{-2.0};
+  dds::ReaderCallbacks<msg::VehicleStatus> cb;
+  cb.on_sample = [&](const msg::VehicleStatus& s, const auto&) {
+    if (s.id() == 2) battery = s.battery_pct();
+  };
+  auto status = dds->make_reader<msg::VehicleStatus>(cb);
+  ASSERT_TRUE(status.has_value());
+
+  Child sut(sut_args);
+  ASSERT_TRUE(sut.started());
+  std::atomic<bool> done{false};
+  std::jthread fake([&] {
+    while (!done) {
+      tello.pump();
+      tello.send_state("pitch:0;roll:0;yaw:90;h:100;bat:83;\r\n", state_port);
+    }
+  });
+  struct StopFake {
+    std::atomic<bool>& done;
+    ~StopFake() { done = true; }
+  } stop_fake{done};
+  msg::MissionCommand takeoff;
+  takeoff.target_id(2);
+  takeoff.kind(msg::MISSION_TAKEOFF);
+  msg::MocapPose p;
+  p.id(2);
+  p.tracking_valid(true);
+  p.position_enu_m().z(1.0);
+  p.orientation().z(std::sqrt(0.5));  // yaw 90°: facing north
+  p.orientation().w(std::sqrt(0.5));
+  msg::VelocityCommand v;
+  v.id(2);
+  v.mode(msg::MODE_FLOCKING);
+  v.velocity_enu_mps().x(0.25);  // east = the drone's right; 25 of 50 cm/s = 50 %
+
+  bool took_off = false;
+  const double end = now_s() + 20.0;
+  double next_takeoff_s = 0.0;
+  while (now_s() < end && !tello.has("rc 50 0 0 0")) {
+    if (!took_off && now_s() >= next_takeoff_s) {
+      (void)mission.write(takeoff);
+      next_takeoff_s = now_s() + 1.0;
+    }
+    took_off = took_off || tello.has("takeoff");
+    (void)pose.write(p);
+    (void)velocity.write(v);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(tello.has("rc 50 0 0 0")) << "no rc 50 0 0 0 within 20 s";
+  const double silent_from = now_s();
+  while (now_s() < silent_from + 3.0 && !tello.has("land")) {
+    (void)pose.write(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  done = true;
+  fake.join();
+
+  const auto heard = tello.heard();
+  ASSERT_FALSE(heard.empty());
+  EXPECT_EQ(heard[0], "command");
+  EXPECT_EQ(heard[1], "speed 50");
+  EXPECT_TRUE(tello.has("takeoff"));
+  EXPECT_TRUE(tello.has("rc 0 0 0 0")) << "watchdog hover after the commands stopped";
+  EXPECT_TRUE(tello.has("land")) << "watchdog land 1 s after the commands stopped";
+  EXPECT_DOUBLE_EQ(battery.load(), 83.0);
+  EXPECT_EQ(sut.stop(), 0);
+}
+
+}  // namespace
+}  // namespace flock

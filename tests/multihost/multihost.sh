@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# Multi-host DDS test: three "hosts" (network namespaces) joined by veth pairs to a bridge in a
+# fourth namespace, UDP-only transport (no shared memory: namespaces share /dev/shm, so SHM would
+# carry data past a cut link), agents spread over the hosts:
+#   host 1: flock-sim, flock-leader, agent 2, the monitor (flock-swarm --attach)
+#   host 2: agents 3, 4          host 3: agents 5, 6
+# MODE multicast: SPDP multicast discovery; MODE discovery-server: `fastdds discovery` on host 1.
+# After the swarm flies, host 3's link is cut: its agents lose their poses, hover and land, while
+# the others keep flocking safely. Needs root; exits 77 (skipped) otherwise. The namespaces are
+# always deleted (trap).
+set -euo pipefail
+MODE="${1:?usage: $0 multicast|discovery-server BIN_DIR WORK_DIR}"
+BIN="${2:?}"
+WORK="${3:?}"
+SRC="$(cd "$(dirname "$0")/../.." && pwd)"
+[ "$(id -u)" -eq 0 ] || { echo "multihost test needs root: skipped"; exit 77; }
+command -v ip > /dev/null || { echo "no iproute2: skipped"; exit 77; }
+
+TAG="fm$$"
+BR="${TAG}-br"
+HOSTS=("${TAG}-h1" "${TAG}-h2" "${TAG}-h3")
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done
+  sleep 0.5
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill -9 "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+  for ns in "${HOSTS[@]}" "$BR"; do ip netns del "$ns" 2> /dev/null || true; done
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+rm -rf "$WORK"
+mkdir -p "$WORK/run/status" "$WORK/run/logs"
+
+ip netns add "$BR"
+ip -n "$BR" link add br0 type bridge
+ip -n "$BR" link set br0 up
+ip -n "$BR" link set lo up
+for i in 1 2 3; do
+  ns="${HOSTS[$((i - 1))]}"
+  ip netns add "$ns"
+  ip link add "${TAG}h$i" type veth peer name "${TAG}b$i"
+  ip link set "${TAG}h$i" netns "$ns"
+  ip link set "${TAG}b$i" netns "$BR"
+  ip -n "$BR" link set "${TAG}b$i" master br0 up
+  ip -n "$ns" link set lo up
+  ip -n "$ns" link set "${TAG}h$i" name eth0
+  ip -n "$ns" addr add "10.77.0.1$i/24" dev eth0
+  ip -n "$ns" link set eth0 up multicast on
+  ip -n "$ns" route add 224.0.0.0/4 dev eth0
+done
+ip netns exec "${HOSTS[0]}" ping -c 1 -W 2 10.77.0.13 > /dev/null || fail "hosts cannot reach each other"
+
+PROFILES="$SRC/config/dds/flock_profiles.xml"
+PROFILE=udp_only
+if [ "$MODE" = "discovery-server" ]; then
+  PROFILE=udp_only_discovery_client
+  PROFILES="$WORK/profiles.xml"
+  sed 's#<address>127.0.0.1</address><port>11811</port>#<address>10.77.0.11</address><port>11811</port>#' \
+    "$SRC/config/dds/flock_profiles.xml" > "$PROFILES"
+  ip netns exec "${HOSTS[0]}" fastdds discovery -i 0 -l 10.77.0.11 -p 11811 > "$WORK/run/logs/discovery-server.log" 2>&1 &
+  PIDS+=($!)
+  sleep 1
+elif [ "$MODE" != "multicast" ]; then
+  fail "MODE is multicast or discovery-server"
+fi
+COMMON=(--domain 120 --swarm multihost --dds-profile "$PROFILE" --dds-profiles-file "$PROFILES" --preset paper-tuned --log-level info)
+on() { local h=$1; shift; ip netns exec "${HOSTS[$((h - 1))]}" "$@"; }
+start() {  # start HOST NAME CMD...
+  local h=$1 name=$2; shift 2
+  on "$h" "$@" "${COMMON[@]}" > "$WORK/run/logs/$name.log" 2>&1 &
+  PIDS+=($!)
+}
+start 1 sim "$BIN/flock-sim" --vehicles 6 --status-file "$WORK/run/status/sim.json"
+start 1 leader "$BIN/flock-leader" --status-file "$WORK/run/status/leader.json"
+start 1 agent-2 "$BIN/flock-agent" --id 2 --status-file "$WORK/run/status/agent-2.json"
+for id in 3 4; do start 2 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
+for id in 5 6; do start 3 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
+on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 20 --out "$WORK/run" --no-plot \
+  "${COMMON[@]}" > "$WORK/swarm.out" 2>&1 &
+MON=$!
+PIDS+=($MON)
+for _ in $(seq 150); do grep -q "START" "$WORK/swarm.out" 2> /dev/null && break; sleep 0.2; done
+grep -q "6 vehicles up" "$WORK/swarm.out" || fail "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
+sleep 25
+echo "cutting host 3's link"
+CUT_T=$(date +%s.%N)
+ip -n "$BR" link set "${TAG}b3" down
+wait "$MON" || fail "monitor exited $?"
+
+python3 - "$WORK/run" "$CUT_T" <<'PY'
+import json, os, sys
+run, cut = sys.argv[1], float(sys.argv[2])
+def st(n): return json.load(open(os.path.join(run, "status", n + ".json")))
+s = json.load(open(os.path.join(run, "summary.json")))
+ok = True
+def check(c, msg):
+    global ok
+    print(("ok:   " if c else "FAIL: ") + msg)
+    ok = ok and c
+for i in (5, 6):
+    ev = [e for e in st("agent-%d" % i)["events"] if e["t_s"] > cut]
+    texts = [e["text"] for e in ev]
+    check(any("HOLD (pose-lost)" in t for t in texts), "agent %d (cut host) held" % i)
+    check(any("LANDING (pose-lost)" in t for t in texts), "agent %d (cut host) landed" % i)
+for i in (2, 3, 4):
+    check(st("agent-%d" % i)["mode"] == "FLOCKING", "agent %d (connected) still flocks" % i)
+check(st("leader")["mode"] == "FLOCKING", "the leader still flies its path")
+check(s["d_min_m"] >= 0.24 and s["unsafe_steps"] == 0, "safe throughout (d_min %.3f m, unsafe %d)" % (s["d_min_m"], s["unsafe_steps"]))
+check(s["vehicles"] == 6, "the monitor saw all 6 vehicles across the hosts")
+sys.exit(0 if ok else 1)
+PY
