@@ -17,3 +17,9 @@ if(NOT FLOCK_BUILD_FUZZ)
   add_library(flock::tello_udp ALIAS flock_tello_udp)
   target_link_libraries(flock_tello_udp PUBLIC flock::tello flock::udp)
 endif()
+
+# flock-tello-bridge: the DDS node (needs the DDS layer of common/).
+if(FLOCK_DDS_ENABLED AND TARGET flock_dds)
+  add_executable(flock-tello-bridge app/main.cpp app/tello_bridge_node.cpp)
+  target_link_libraries(flock-tello-bridge PRIVATE flock::tello_udp flock::dds flock::config)
+endif()

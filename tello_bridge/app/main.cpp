@@ -1,0 +1,47 @@
+// flock-tello-bridge: DDS velocity/mission commands -> one or several Tellos (see tello_bridge_node.hpp).
+#include "tello_bridge_node.hpp"
+
+#include "flock/common/dds/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+  CLI::App app{"flock-tello-bridge: velocity commands -> Tello SDK rc, Tello state -> vehicle status"};
+  flock::dds::CommonOptions common;
+  flock::tellonode::TelloBridgeOptions options;
+  auto& d = options.driver;
+  auto& link = d.link;
+  std::vector<std::string> drones;
+  flock::dds::add_common_options(app, common);
+  app.add_option("--drone", drones, "VEHICLE_ID=IP[:PORT], repeatable (e.g. --drone 2=192.168.10.1)")->required();
+  app.add_option("--tello-port", d.tello_port, "Tello command port")->capture_default_str();
+  app.add_option("--state-port", d.state_port, "Local port of the Tello state stream")->capture_default_str();
+  app.add_option("--local-ip", d.local_ip, "Local address for both sockets")->capture_default_str();
+  app.add_option("--speed-cm-s", link.speed_cm_s, "Speed scale sent with `speed` (rc 100 = this)")
+      ->capture_default_str()->check(CLI::Range(10, 100));
+  app.add_option("--yaw-full-scale-deg-s", d.yaw_full_scale_deg_s, "Yaw rate at rc d = 100")->capture_default_str();
+  app.add_option("--hover-after-s", link.hover_after_s, "No velocity command this long: rc 0 0 0 0 (default: preset)");
+  app.add_option("--land-after-s", link.land_after_s, "No velocity command this long: land")->capture_default_str();
+  app.add_option("--rc-resend-s", link.rc_resend_period_s, "Re-send the current rc this often (< 15 s)")
+      ->capture_default_str()->check(CLI::Range(0.02, 10.0));
+  app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  for (const auto& text : drones) {
+    auto drone = flock::tello::parse_drone_mapping(text);
+    if (!drone) return std::fprintf(stderr, "%s\n", drone.error().c_str()), 2;
+    d.drones.push_back(*drone);
+  }
+  auto dds = flock::dds::apply_common_options(common, "flock-tello-bridge");
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  auto preset = flock::config::load_preset(common.preset);
+  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+  if (app.count("--hover-after-s") == 0) link.hover_after_s = preset->failsafe.command_timeout_s;
+  auto node = flock::tellonode::TelloBridgeNode::create(*dds, *preset, std::move(options));
+  if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), 1;
+  flock::dds::StopSignal stop;
+  flock::dds::install_stop_handlers(stop);
+  return (*node)->run(stop);
+}

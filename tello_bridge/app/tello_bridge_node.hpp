@@ -1,0 +1,76 @@
+#pragma once
+// TelloBridgeNode: DDS "velocity_command" / "mission_command" -> Tello SDK over UDP, and Tello
+// state -> DDS "vehicle_status". It reads "pose" only for each drone's yaw (ENU, from mocap),
+// which the world-frame velocity needs to become body-frame rc. A command whose vehicle has no
+// fresh pose hovers. Velocity commands in MODE_LANDING / MODE_EMERGENCY become `land` /
+// `emergency`; mission TAKEOFF / LAND / EMERGENCY_STOP map one to one. The TelloLink watchdog
+// (hover, then land) covers a silent agent. DDS callbacks only queue samples; the loop on the
+// caller's thread owns the driver. On stop it sends `land` to drones it saw take off.
+
+#include "flock/common/config.hpp"
+#include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/dds/validation.hpp"
+#include "flock/tello/tello_driver.hpp"
+
+#include <deque>
+#include <expected>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <variant>
+
+namespace flock::tellonode {
+
+struct TelloBridgeOptions {
+  tello::TelloDriverConfig driver;
+  double pose_timeout_s = 0.5;    ///< yaw older than this: hover instead of flying blind
+  double link_timeout_s = 2.0;    ///< no reply or state this long: link_ok false
+  double status_period_s = 0.5;
+  double shutdown_flush_s = 0.3;  ///< time given to the final `land` datagrams on stop
+};
+
+class TelloBridgeNode {
+ public:
+  static std::expected<std::unique_ptr<TelloBridgeNode>, std::string> create(const dds::ParticipantOptions& dds,
+                                                                            const config::Preset& preset,
+                                                                            TelloBridgeOptions options);
+  int run(dds::StopSignal& stop);
+
+ private:
+  struct PoseYaw {
+    double yaw_enu_rad = 0.0;
+    double received_s = 0.0;
+  };
+  struct Vehicle {
+    bool land_requested = false;
+    bool emergency_latched = false;
+    std::uint32_t commands = 0;
+  };
+  using Inbox = std::variant<msg::VelocityCommand, msg::MissionCommand>;
+
+  TelloBridgeNode(TelloBridgeOptions options, tello::TelloDriver driver);
+  void apply(const msg::VelocityCommand& c, double now_s);
+  void apply(const msg::MissionCommand& m, double now_s);
+  void log_events();
+  void publish_status(double now_s);
+  void shutdown();
+
+  TelloBridgeOptions options_;
+  tello::TelloDriver driver_;
+  std::shared_ptr<spdlog::logger> log_;
+  dds::RateLimiter limiter_{std::chrono::milliseconds(2000)};
+  dds::ValidationLimits limits_;
+  std::unique_ptr<dds::RejectLog> rejects_;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Writer<msg::VehicleStatus> status_writer_;
+  std::mutex mutex_;
+  std::deque<Inbox> inbox_;
+  std::map<std::uint32_t, PoseYaw> yaw_;
+  std::map<int, Vehicle> vehicles_;
+  double last_status_s_ = 0.0;
+};
+
+}  // namespace flock::tellonode
