@@ -311,6 +311,47 @@ TEST(TelloDriverLoopback, MalformedStateIsCountedAndDropped) {
   EXPECT_EQ(st->last_state->battery_pct, 83) << "the bad packet did not overwrite the good one";
 }
 
+TEST(TelloDriverLoopback, RestartedDriverTakesBackAFlyingDroneWithoutTakeoff) {
+  // The first driver flies the drone and is killed; a new one (a restarted bridge) shakes hands
+  // again and, with the flight state unknown, flies on as soon as velocity commands arrive.
+  auto fake = std::make_unique<FakeTello>(kDroneA, 0);
+  TelloDriverConfig config;
+  config.drones.push_back(DroneAddress{2, "127.0.0.2", std::nullopt});
+  config.tello_port = fake->port();
+  config.state_port = 0;
+  config.local_ip = "127.0.0.1";
+  config.link = fast_link();
+  const auto run = [&](TelloDriver& d, double duration_s, const RcCommand* rc) {
+    const double end = now_s() + duration_s;
+    while (now_s() < end) {
+      if (rc != nullptr) d.set_rc(2, *rc, now_s());
+      ASSERT_TRUE(d.poll(now_s(), 2).has_value());
+      fake->pump(now_s());
+    }
+  };
+  const RcCommand first{0, 15, 0, 0};
+  const RcCommand second{0, 25, 0, 0};
+  {
+    auto before = TelloDriver::create(config).value();
+    before.start(now_s());
+    before.request(2, Mission::takeoff, now_s());
+    run(before, 0.3, &first);
+    ASSERT_EQ(before.status(2)->flight, FlightState::flying);
+  }
+  const std::size_t restart_at = fake->heard.size();
+
+  auto after = TelloDriver::create(config).value();
+  after.start(now_s());
+  run(after, 0.3, &second);
+
+  ASSERT_GT(fake->heard.size(), restart_at + 2);
+  EXPECT_EQ(fake->heard[restart_at].text, "command");
+  EXPECT_EQ(after.status(2)->flight, FlightState::unknown);
+  EXPECT_GE(fake->count("rc 0 25 0 0"), 1U);
+  EXPECT_EQ(fake->count("takeoff"), 1U);
+  EXPECT_EQ(fake->count("land"), 0U);
+}
+
 TEST(TelloDriverLoopback, DuplicateDroneAddressesAreRefused) {
   TelloDriverConfig config;
   config.drones = {DroneAddress{2, "127.0.0.2", std::nullopt}, DroneAddress{3, "127.0.0.2", std::nullopt}};
