@@ -27,7 +27,8 @@ std::expected<TelloDriver, std::string> TelloDriver::create(const TelloDriverCon
   }
   auto command = udp::UdpSocket::open(udp::Endpoint{*local, config.local_command_port});
   if (!command) return std::unexpected(command.error().message);
-  auto state = udp::UdpSocket::open(udp::Endpoint{*local, config.state_port}, {.reuse_address = true});
+  // No SO_REUSEADDR: a second bridge on this host must fail here instead of sharing the state port.
+  auto state = udp::UdpSocket::open(udp::Endpoint{*local, config.state_port});
   if (!state) return std::unexpected(state.error().message);
   const RcScale scale{std::clamp(config.link.speed_cm_s, kMinSpeedCmS, kMaxSpeedCmS), config.yaw_full_scale_deg_s};
   return TelloDriver(std::move(*command), std::move(*state), std::move(drones), scale);
