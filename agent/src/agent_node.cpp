@@ -265,7 +265,13 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
       }
       continue;
     }
-    others.push_back(dds::to_core(o.state, planar));
+    // Bring the neighbour to the instant of our own pose: on one clock, its state is older by
+    // the phase between its step and ours (up to one period).
+    core::VehicleState n = dds::to_core(o.state, planar);
+    const double lag_s = std::clamp(static_cast<double>(pose_->stamp_ns() - o.state.stamp_ns()) * 1e-9, 0.0,
+                                    preset_.failsafe.neighbour_timeout_s);
+    n.position_m += n.velocity_mps * lag_s;
+    others.push_back(n);
   }
 
   core::Vec3 v = core::Vec3::Zero();

@@ -18,7 +18,10 @@ double percentile(std::vector<double> v, double q) {
 }
 
 Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
-    : preset_(preset), recorder_(std::move(info)), log_(dds::make_logger("monitor")) {}
+    : preset_(preset),
+      recorder_(std::move(info)),
+      log_(dds::make_logger("monitor")),
+      rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
 Monitor::~Monitor() { participant_.reset(); }
 
@@ -33,10 +36,20 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
   const double deadline_s = 3.0 * preset.mrf.period_s;
 
   dds::ReaderCallbacks<msg::UavState> state_cb;
-  state_cb.on_sample = [raw](const msg::UavState& s, const auto&) {
+  state_cb.on_sample = [raw](const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info) {
+    if (auto bad = dds::validate(s, raw->limits_)) {
+      raw->rejects_->reject("state", s.id(), *bad);
+      return;
+    }
     const double now = dds::mono_now_s();
     std::lock_guard lock(raw->mutex_);
-    raw->seen_[s.id()] = Seen{s, now};
+    auto it = raw->seen_.find(s.id());
+    if (it != raw->seen_.end() && it->second.writer != info.publication_handle &&
+        now - it->second.rx_s <= raw->preset_.failsafe.neighbour_timeout_s) {
+      raw->rejects_->reject("state", s.id(), {dds::RejectReason::kDuplicateId, "two writers publish this id"});
+      return;
+    }
+    raw->seen_[s.id()] = Seen{s, now, info.publication_handle};
   };
   state_cb.on_deadline_missed = [raw](const auto& s) {
     std::lock_guard lock(raw->mutex_);
@@ -141,7 +154,7 @@ Progress Monitor::progress(double now_s) const {
 std::map<std::string, double> Monitor::extras() const {
   std::lock_guard lock(mutex_);
   double misses = static_cast<double>(own_deadline_misses_);
-  double rejected = 0;
+  double rejected = static_cast<double>(rejects_->total());
   for (const auto& [id, s] : seen_) {
     misses += s.state.deadline_misses();
     rejected += s.state.samples_rejected();

@@ -5,10 +5,11 @@
 // records one frame per control period into common::RunRecorder (the same files as
 // flock-experiment), publishes SwarmMetrics, and sends the swarm's mission commands. Deadline
 // misses and rejected samples are the sums of the counters every vehicle reports in its state,
-// plus the monitor's own.
+// plus the monitor's own; it validates every state like an agent does (bad samples are not recorded).
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
 #include <flock/common/dds/mode_machine.hpp>
@@ -51,6 +52,7 @@ class Monitor {
   struct Seen {
     msg::UavState state;
     double rx_s = 0.0;
+    eprosima::fastrtps::rtps::InstanceHandle_t writer;
   };
   Monitor(const config::Preset& preset, common::RunInfo info);
 
@@ -61,6 +63,8 @@ class Monitor {
   std::map<std::uint32_t, Seen> seen_;
   std::vector<double> latency_us_;
   std::uint64_t own_deadline_misses_ = 0;
+  dds::ValidationLimits limits_;
+  std::unique_ptr<dds::RejectLog> rejects_;
   std::uint32_t mission_seq_ = 0;
   std::unique_ptr<dds::Participant> participant_;
   dds::Writer<msg::MissionCommand> mission_writer_;
