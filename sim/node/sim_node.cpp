@@ -219,17 +219,29 @@ void SimNode::write_status() {
 }
 
 int SimNode::run(dds::StopSignal& stop) {
-  const double period = 1.0 / pose_rate_hz();
+  const double pose_period = 1.0 / pose_rate_hz();
+  // Physics runs at a finer period than the poses so that a command is applied within a few ms of
+  // its arrival, as on a real airframe, rather than at the next pose tick.
+  const double physics_period = pose_period / std::max(1.0, std::ceil(pose_period / options_.physics_period_s));
   t0_s_ = mono_now_s();
-  double next = t0_s_ + period;
+  double next = t0_s_ + physics_period;
+  double next_pose = t0_s_ + pose_period;
   double last = t0_s_;
   double next_status = t0_s_;
   while (!stop.stopped()) {
     const double wait = next - mono_now_s();
     if (wait > 0 && stop.wait_for(std::chrono::duration<double>(wait))) break;
     const double now = mono_now_s();
-    next += period;
-    if (next < now) next = now + period;  // overran: skip instead of bursting
+    next += physics_period;
+    if (next < now) next = now + physics_period;  // overran: skip instead of bursting
+    if (now < next_pose - 1e-4) {
+      std::lock_guard lock(mutex_);
+      step(now, now - last);
+      last = now;
+      continue;
+    }
+    next_pose += pose_period;
+    if (next_pose < now) next_pose = now + pose_period;
     std::vector<msg::MocapPose> poses;
     std::vector<msg::VehicleStatus> statuses;
     {

@@ -34,6 +34,7 @@ struct SimOptions {
   std::map<int, double> drop_pose_after_start_s;  ///< id -> seconds after START
   std::string status_file;
   double land_speed_mps = 0.5;
+  double physics_period_s = 0.005;   ///< model integration period (commands take effect within it)
   double land_after_no_command_s = 5.0;  ///< commands stopped this long: land (a bridge does the same)
 };
 

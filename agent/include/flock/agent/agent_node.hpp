@@ -9,8 +9,8 @@
 // in core. It refuses to start when another process already publishes its id. DDS listeners and
 // the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
 // wait for the next step. Neighbour positions are extrapolated at their reported velocity to the
-// stamp of the own pose (phases of the agents differ by up to one period). Own velocity: from the pose sample if it carries one, else a filtered
-// finite difference of positions.
+// stamp of the own pose (the agents' phases differ by up to one period). Own velocity: from the
+// pose sample if it carries one, else a filtered finite difference of positions.
 
 #include "flock/agent/guidance.hpp"
 #include "flock/common/dds/logging.hpp"
