@@ -6,6 +6,7 @@ add_library(flock_natnet STATIC
   src/body_map.cpp
   src/commands.cpp
   src/version.cpp
+  src/encoder.cpp
 )
 add_library(flock::natnet ALIAS flock_natnet)
 target_include_directories(flock_natnet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

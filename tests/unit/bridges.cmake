@@ -11,6 +11,7 @@ add_executable(flock_test_natnet
   ${_bridges_dir}/natnet_roundtrip_test.cpp
   ${_bridges_dir}/natnet_malformed_test.cpp
   ${_bridges_dir}/natnet_frame_conversion_test.cpp
+  ${_bridges_dir}/natnet_encoder_test.cpp
 )
 target_link_libraries(flock_test_natnet PRIVATE flock::natnet GTest::gtest_main)
 target_compile_definitions(flock_test_natnet PRIVATE
