@@ -24,6 +24,11 @@ if(NOT FLOCK_BUILD_FUZZ)
   add_library(flock_natnet_client STATIC src/natnet_client.cpp)
   add_library(flock::natnet_client ALIAS flock_natnet_client)
   target_link_libraries(flock_natnet_client PUBLIC flock::natnet flock::udp)
+
+  # flock::natnet_server — emulates Motive (answers CONNECT, streams frames) for the virtual lab.
+  add_library(flock_natnet_server STATIC src/natnet_server.cpp)
+  add_library(flock::natnet_server ALIAS flock_natnet_server)
+  target_link_libraries(flock_natnet_server PUBLIC flock::natnet flock::udp)
 endif()
 
 # flock-mocap-bridge: the DDS node (needs the DDS layer of common/).

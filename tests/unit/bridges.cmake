@@ -29,9 +29,11 @@ gtest_discover_tests(flock_test_tello PROPERTIES LABELS unit DISCOVERY_TIMEOUT 3
 # Loopback UDP tests (no DDS, 127.0.0.0/8 only): label `integration`.
 add_executable(flock_test_bridges_loopback
   ${_bridges_dir}/natnet_client_loopback_test.cpp
+  ${_bridges_dir}/natnet_server_loopback_test.cpp
   ${_bridges_dir}/tello_driver_loopback_test.cpp
 )
-target_link_libraries(flock_test_bridges_loopback PRIVATE flock::natnet_client flock::tello_udp GTest::gtest_main)
+target_link_libraries(flock_test_bridges_loopback PRIVATE
+  flock::natnet_client flock::natnet_server flock::tello_udp GTest::gtest_main)
 target_compile_definitions(flock_test_bridges_loopback PRIVATE
   FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
 gtest_discover_tests(flock_test_bridges_loopback PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
