@@ -5,15 +5,17 @@ add_library(flock_tello STATIC
   src/rc_mapping.cpp
   src/tello_link.cpp
   src/drone_map.cpp
+  src/tello_emulator.cpp
 )
 add_library(flock::tello ALIAS flock_tello)
 target_include_directories(flock_tello PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(flock_tello PUBLIC cxx_std_23)
 set_target_properties(flock_tello PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# flock::tello_udp — the UDP driver for one or several Tellos (not in the fuzz build).
+# flock::tello_udp — the UDP driver for one or several Tellos, and the emulated Tello endpoint of
+# the virtual lab (not in the fuzz build).
 if(NOT FLOCK_BUILD_FUZZ)
-  add_library(flock_tello_udp STATIC src/tello_driver.cpp)
+  add_library(flock_tello_udp STATIC src/tello_driver.cpp src/tello_emulator_endpoint.cpp)
   add_library(flock::tello_udp ALIAS flock_tello_udp)
   target_link_libraries(flock_tello_udp PUBLIC flock::tello flock::udp)
 endif()

@@ -22,6 +22,7 @@ add_executable(flock_test_tello
   ${_bridges_dir}/tello_state_test.cpp
   ${_bridges_dir}/tello_rc_mapping_test.cpp
   ${_bridges_dir}/tello_link_test.cpp
+  ${_bridges_dir}/tello_emulator_test.cpp
 )
 target_link_libraries(flock_test_tello PRIVATE flock::tello GTest::gtest_main)
 gtest_discover_tests(flock_test_tello PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

@@ -3,6 +3,7 @@
 // the watchdog, keep-alive during a hold, error replies, and two drones kept apart.
 
 #include "flock/tello/tello_driver.hpp"
+#include "flock/tello/tello_emulator_endpoint.hpp"
 
 #include <gtest/gtest.h>
 
@@ -376,6 +377,64 @@ TEST(TelloDroneMap, ParsesVehicleEqualsAddressWithOptionalPort) {
                           "2=1.2.3.4:70000"}) {
     EXPECT_FALSE(parse_drone_mapping(bad).has_value()) << bad;
   }
+}
+
+}  // namespace
+}  // namespace flock::tello
+
+namespace flock::tello {
+namespace {
+
+TEST(TelloEmulatorLoopback, DriverFliesTwoEmulatedTellosOnOnePort) {
+  // The virtual lab's shape: one emulated Tello per loopback address, same port, and the driver.
+  std::uint16_t port = 0;
+  std::uint16_t state_port = 0;
+  {
+    auto probe = udp::UdpSocket::open(udp::Endpoint{kDroneA, 0}).value();
+    port = probe.local_endpoint().port;
+    auto state_probe = udp::UdpSocket::open(udp::Endpoint{kDriverIp, 0}).value();
+    state_port = state_probe.local_endpoint().port;
+  }
+  TelloEmulatorEndpointConfig ec;
+  ec.port = port;
+  ec.state_port = state_port;
+  ec.emulator.takeoff_s = 0.1;
+  ec.ip = "127.0.0.2";
+  auto a = TelloEmulatorEndpoint::create(ec).value();
+  ec.ip = "127.0.0.3";
+  ec.emulator.battery_pct = 55;
+  auto b = TelloEmulatorEndpoint::create(ec).value();
+  TelloDriverConfig config;
+  config.drones = {DroneAddress{2, "127.0.0.2", std::nullopt}, DroneAddress{3, "127.0.0.3", std::nullopt}};
+  config.tello_port = port;
+  config.state_port = state_port;
+  config.local_ip = "127.0.0.1";
+  config.link = fast_link();
+  auto driver = TelloDriver::create(config).value();
+  TelloState sb;
+  sb.battery_pct = 55;
+  b.set_state(sb);
+
+  driver.start(now_s());
+  driver.request(0, Mission::takeoff, now_s());
+  const double end = now_s() + 0.8;
+  while (now_s() < end) {
+    driver.set_velocity(2, WorldVelocity{0.25, 0.0, 0.0, 0.0}, 0.0, now_s());
+    driver.set_velocity(3, WorldVelocity{0.0, 0.0, 0.25, 0.0}, 0.0, now_s());
+    ASSERT_TRUE(driver.poll(now_s(), 1).has_value());
+    ASSERT_TRUE(a.poll(now_s(), 0).has_value());
+    ASSERT_TRUE(b.poll(now_s(), 0).has_value());
+  }
+
+  EXPECT_EQ(a.emulator().flight(), EmulatedFlight::flying);
+  EXPECT_EQ(b.emulator().flight(), EmulatedFlight::flying);
+  EXPECT_EQ(a.emulator().speed_cm_s(), 50);
+  EXPECT_EQ(a.emulator().rc(), (RcCommand{0, 50, 0, 0}));
+  EXPECT_EQ(b.emulator().rc(), (RcCommand{0, 0, 50, 0}));
+  EXPECT_NEAR(a.emulator().world_velocity(0.0).vx_enu_mps, 0.25, 1e-9);
+  ASSERT_TRUE(driver.status(3)->last_state.has_value());
+  EXPECT_EQ(driver.status(3)->last_state->battery_pct, 55);
+  EXPECT_EQ(driver.status(2)->last_state->battery_pct, 87);
 }
 
 }  // namespace
