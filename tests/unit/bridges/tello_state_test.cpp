@@ -64,9 +64,12 @@ TEST(TelloState, MissingTerminatorIsAccepted) {
 }
 
 struct MalformedCase {
+  const char* name;
   const char* text;
   StateErrorReason reason;
 };
+
+void PrintTo(const MalformedCase& c, std::ostream* os) { *os << c.name; }
 
 class TelloStateMalformed : public ::testing::TestWithParam<MalformedCase> {};
 
@@ -79,19 +82,22 @@ TEST_P(TelloStateMalformed, IsRejectedWithItsReason) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, TelloStateMalformed,
-    ::testing::Values(MalformedCase{"", StateErrorReason::empty}, MalformedCase{";;\r\n", StateErrorReason::empty},
-                      MalformedCase{"pitch:1;roll;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
-                      MalformedCase{":1;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
-                      MalformedCase{"pitch:one;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
-                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:5;baro:1.2.3;", StateErrorReason::bad_number},
-                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:5;baro:nan;", StateErrorReason::bad_number},
-                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:;", StateErrorReason::bad_number},
-                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;bat:101;", StateErrorReason::out_of_range},
-                      MalformedCase{"pitch:1;roll:0;yaw:999;h:0;bat:5;", StateErrorReason::out_of_range},
-                      MalformedCase{"pitch:1;pitch:2;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::duplicate_key},
-                      MalformedCase{"pitch:1;roll:0;yaw:0;h:0;", StateErrorReason::missing_key},
-                      MalformedCase{"mpry:1,2;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
-                      MalformedCase{"mpry:1,2,3,4;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number}));
+    ::testing::Values(
+        MalformedCase{"Empty", "", StateErrorReason::empty},
+        MalformedCase{"OnlySeparators", ";;\r\n", StateErrorReason::empty},
+        MalformedCase{"PairWithoutColon", "pitch:1;roll;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
+        MalformedCase{"EmptyKey", ":1;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::malformed_pair},
+        MalformedCase{"WordForInteger", "pitch:one;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
+        MalformedCase{"TwoDecimalPoints", "pitch:1;roll:0;yaw:0;h:0;bat:5;baro:1.2.3;", StateErrorReason::bad_number},
+        MalformedCase{"NanBaro", "pitch:1;roll:0;yaw:0;h:0;bat:5;baro:nan;", StateErrorReason::bad_number},
+        MalformedCase{"EmptyValue", "pitch:1;roll:0;yaw:0;h:0;bat:;", StateErrorReason::bad_number},
+        MalformedCase{"BatteryOver100", "pitch:1;roll:0;yaw:0;h:0;bat:101;", StateErrorReason::out_of_range},
+        MalformedCase{"YawOver360", "pitch:1;roll:0;yaw:999;h:0;bat:5;", StateErrorReason::out_of_range},
+        MalformedCase{"DuplicateKey", "pitch:1;pitch:2;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::duplicate_key},
+        MalformedCase{"MissingBattery", "pitch:1;roll:0;yaw:0;h:0;", StateErrorReason::missing_key},
+        MalformedCase{"MpryTwoValues", "mpry:1,2;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number},
+        MalformedCase{"MpryFourValues", "mpry:1,2,3,4;pitch:1;roll:0;yaw:0;h:0;bat:5;", StateErrorReason::bad_number}),
+    [](const ::testing::TestParamInfo<MalformedCase>& info) { return std::string(info.param.name); });
 
 TEST(TelloState, OverlongPacketIsRejected) {
   const std::string text = std::string(kSdk13) + std::string(kMaxStateBytes, 'x');
