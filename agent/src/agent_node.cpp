@@ -270,7 +270,10 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
     core::VehicleState n = dds::to_core(o.state, planar);
     const double lag_s = std::clamp(static_cast<double>(pose_->stamp_ns() - o.state.stamp_ns()) * 1e-9, 0.0,
                                     preset_.failsafe.neighbour_timeout_s);
-    n.position_m += n.velocity_mps * lag_s;
+    // The neighbour flies v + u·t after its state (its command is v* = v + u*·Δt): the same
+    // prediction core uses, over the lag.
+    n.position_m += n.velocity_mps * lag_s + 0.5 * lag_s * lag_s * n.last_input_mps2;
+    n.velocity_mps += n.last_input_mps2 * std::min(lag_s, dt_s_);
     others.push_back(n);
   }
 

@@ -8,7 +8,7 @@
 // and its VelocityCommand. Failsafe policy (architecture.md) lives here and in ModeMachine, never
 // in core. It refuses to start when another process already publishes its id. DDS listeners and
 // the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
-// wait for the next step. Neighbour positions are extrapolated at their reported velocity to the
+// wait for the next step. Neighbour states are predicted (p + v·t + u·t²/2, v + u·t) to the
 // stamp of the own pose (the agents' phases differ by up to one period). Own velocity: from the
 // pose sample if it carries one, else a filtered finite difference of positions.
 
