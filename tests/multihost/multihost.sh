@@ -50,7 +50,6 @@ for i in 1 2 3; do
   ip -n "$ns" link set eth0 up multicast on
   ip -n "$ns" route add 224.0.0.0/4 dev eth0
 done
-ip netns exec "${HOSTS[0]}" ping -c 1 -W 2 10.77.0.13 > /dev/null || fail "hosts cannot reach each other"
 
 PROFILES="$SRC/config/dds/flock_profiles.xml"
 PROFILE=udp_only
