@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--rc-resend-s", link.rc_resend_period_s, "Re-send the current rc this often (< 15 s)")
       ->capture_default_str()->check(CLI::Range(0.02, 10.0));
   app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")->capture_default_str();
+  app.add_option("--mission-max-age-s", options.mission_max_age_s, "Ignore missions stamped longer ago")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& text : drones) {

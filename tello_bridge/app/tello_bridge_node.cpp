@@ -121,6 +121,13 @@ void TelloBridgeNode::apply(const msg::MissionCommand& m, double now_s) {
   }
   const int target = static_cast<int>(m.target_id());
   if (target != 0 && !vehicles_.contains(target)) return;
+  const double age_s = static_cast<double>(dds::wall_now_ns() - m.stamp_ns()) * 1e-9;
+  if (m.stamp_ns() < last_mission_stamp_ns_ || age_s > options_.mission_max_age_s) {
+    log_->info("mission {} ignored: {:.1f} s old or older than the last one applied",
+               static_cast<int>(m.kind()), age_s);
+    return;
+  }
+  last_mission_stamp_ns_ = m.stamp_ns();
   auto each = [&](auto&& f) {
     for (auto& [id, v] : vehicles_) {
       if (target == 0 || id == target) f(id, v);

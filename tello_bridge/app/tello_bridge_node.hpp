@@ -5,7 +5,8 @@
 // fresh pose hovers. Velocity commands in MODE_LANDING / MODE_EMERGENCY become `land` /
 // `emergency`; mission TAKEOFF / LAND / EMERGENCY_STOP map one to one. The TelloLink watchdog
 // (hover, then land) covers a silent agent. DDS callbacks only queue samples; the loop on the
-// caller's thread owns the driver. On stop it sends `land` to drones it saw take off.
+// caller's thread owns the driver. On stop it sends `land` to drones it saw take off. Missions
+// older than the last one applied, or older than mission_max_age_s, are ignored.
 
 #include "flock/common/config.hpp"
 #include "flock/common/dds/logging.hpp"
@@ -30,6 +31,9 @@ struct TelloBridgeOptions {
   double link_timeout_s = 2.0;    ///< no reply or state this long: link_ok false
   double status_period_s = 0.5;
   double shutdown_flush_s = 0.3;  ///< time given to the final `land` datagrams on stop
+  /// Missions stamped longer ago than this are ignored: a restarted bridge must not replay the
+  /// reliable topic's history (an old TAKEOFF / LAND). Needs host clocks within this of each other.
+  double mission_max_age_s = 10.0;
 };
 
 class TelloBridgeNode {
@@ -71,6 +75,7 @@ class TelloBridgeNode {
   std::map<std::uint32_t, PoseYaw> yaw_;
   std::map<int, Vehicle> vehicles_;
   double last_status_s_ = 0.0;
+  std::int64_t last_mission_stamp_ns_ = 0;
 };
 
 }  // namespace flock::tellonode

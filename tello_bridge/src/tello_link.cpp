@@ -97,6 +97,15 @@ void TelloLink::request(Mission mission, double now_s) {
     pump(now_s);
     return;
   }
+  const bool redundant =
+      (mission == Mission::takeoff && (flight_ == FlightState::flying || flight_ == FlightState::taking_off)) ||
+      (mission == Mission::land && (flight_ == FlightState::landed || flight_ == FlightState::landing));
+  const bool queued = std::any_of(queue_.begin(), queue_.end(),
+                                  [&](const Pending& p) { return p.kind == Kind::mission && p.mission == mission; });
+  if (redundant || queued) {
+    pump(now_s);
+    return;
+  }
   queue_.push_back(make_mission(mission));
   pump(now_s);
 }
@@ -142,7 +151,10 @@ void TelloLink::send_replied(Pending pending, double now_s) {
   pending.sent_s = now_s;
   send(pending.text, now_s);
   last_replied_send_s_ = now_s;
-  if (pending.kind == Kind::mission && pending.mission == Mission::takeoff) flight_ = FlightState::taking_off;
+  if (pending.kind == Kind::mission && pending.mission == Mission::takeoff && flight_ != FlightState::taking_off) {
+    flight_before_takeoff_ = flight_;
+    flight_ = FlightState::taking_off;
+  }
   if (pending.kind == Kind::mission && pending.mission == Mission::land) flight_ = FlightState::landing;
   in_flight_ = std::move(pending);
 }
@@ -175,7 +187,9 @@ void TelloLink::complete(bool ok, std::string_view reply, double now_s) {
     case Kind::mission:
       emit(ok ? LinkEventKind::command_ok : LinkEventKind::command_error, done.text, std::string(reply), now_s);
       if (done.mission == Mission::takeoff) {
-        flight_ = ok ? FlightState::flying : FlightState::landed;
+        // A refused takeoff leaves a drone of unknown state (after a restart) unknown: it may fly.
+        flight_ = ok ? FlightState::flying
+                     : (flight_before_takeoff_ == FlightState::unknown ? FlightState::unknown : FlightState::landed);
         if (ok) {
           current_rc_ = kRcHover;
           rc_dirty_ = true;

@@ -3,6 +3,7 @@
 // mission/velocity commands into Tello SDK commands for a fake Tello and its state into
 // vehicle status. Each test runs the real binary as a child process on its own DDS domain.
 
+#include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/udp/udp_socket.hpp"
 
@@ -240,6 +241,7 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   double next_takeoff_s = 0.0;
   while (now_s() < end && !tello.has("rc 50 0 0 0")) {
     if (!took_off && now_s() >= next_takeoff_s) {
+      takeoff.stamp_ns(dds::wall_now_ns());
       (void)mission.write(takeoff);
       next_takeoff_s = now_s() + 1.0;
     }
@@ -266,6 +268,43 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   EXPECT_TRUE(tello.has("land")) << "watchdog land 1 s after the commands stopped";
   EXPECT_DOUBLE_EQ(battery.load(), 83.0);
   EXPECT_EQ(sut.stop(), 0);
+}
+
+}  // namespace
+}  // namespace flock
+
+namespace flock {
+namespace {
+
+TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
+  // The mission topic is reliable and transient-local: a bridge started later still receives the
+  // last TAKEOFF. One stamped a minute ago must not make the drone take off.
+  FakeTello tello;
+  std::uint16_t state_port = 0;
+  {
+    auto probe = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
+    state_port = probe.local_endpoint().port;
+  }
+  auto dds = participant("bridges-test-stale");
+  ASSERT_TRUE(dds);
+  auto mission = dds->make_writer<msg::MissionCommand>().value();
+  msg::MissionCommand takeoff;
+  takeoff.target_id(0);
+  takeoff.kind(msg::MISSION_TAKEOFF);
+  takeoff.stamp_ns(dds::wall_now_ns() - 60'000'000'000LL);
+  ASSERT_TRUE(mission.write(takeoff));
+  auto sut_args = std::vector<std::string>{FLOCK_TELLO_BRIDGE_EXE, "--drone", "2=127.0.0.2", "--tello-port",
+                                           std::to_string(tello.port()), "--state-port", std::to_string(state_port),
+                                           "--local-ip", "127.0.0.1"};
+  for (auto& f : common_flags()) sut_args.push_back(f);
+
+  Child sut(sut_args);
+  ASSERT_TRUE(sut.started());
+  const double end = now_s() + 3.0;
+  while (now_s() < end) tello.pump();
+
+  EXPECT_TRUE(tello.has("command")) << "the bridge ran and shook hands";
+  EXPECT_FALSE(tello.has("takeoff"));
 }
 
 }  // namespace

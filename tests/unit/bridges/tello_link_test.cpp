@@ -207,6 +207,25 @@ TEST(TelloLink, ErrorReplyIsSurfacedAndNotRetried) {
   EXPECT_EQ(errors[0].command, "takeoff");
   EXPECT_EQ(errors[0].detail, "error No valid imu");
   EXPECT_EQ(drone.count("takeoff"), 1U);
+  EXPECT_EQ(sut.flight(), FlightState::unknown) << "a fresh link never saw this drone land";
+}
+
+TEST(TelloLink, RefusedTakeoffAfterALandingStaysLanded) {
+  TelloLink sut;
+  SimulatedTello drone(sut);
+  sut.start(0.0);
+  drone.collect(0.0);
+  sut.request(Mission::takeoff, 0.0);
+  sut.request(Mission::land, 0.0);
+  drone.run_until(1.0);
+  ASSERT_EQ(sut.flight(), FlightState::landed);
+  drone.replies["takeoff"] = "error No valid imu";
+
+  sut.request(Mission::takeoff, 1.0);
+  drone.collect(1.0);
+  drone.run_until(2.0);
+
+  EXPECT_EQ(drone.count("takeoff"), 2U);
   EXPECT_EQ(sut.flight(), FlightState::landed);
 }
 
@@ -361,6 +380,68 @@ TEST(TelloLink, UnsolicitedReplyIsSurfaced) {
   sut.on_reply("ok", 0.06);  // nothing awaits a reply
 
   EXPECT_EQ(events_of(sut, LinkEventKind::unexpected_reply, log).size(), 1U);
+}
+
+}  // namespace
+}  // namespace flock::tello
+
+namespace flock::tello {
+namespace {
+
+TEST(TelloLink, RepeatedTakeoffWhileFlyingIsIgnored) {
+  TelloLink sut;
+  SimulatedTello drone(sut);
+  sut.start(0.0);
+  drone.collect(0.0);
+  sut.request(Mission::takeoff, 0.0);
+  drone.run_until(1.0);
+  ASSERT_EQ(sut.flight(), FlightState::flying);
+
+  sut.request(Mission::takeoff, 1.0);
+  sut.request(Mission::takeoff, 1.5);
+  drone.collect(1.5);
+  drone.run_until(2.0);
+
+  EXPECT_EQ(drone.count("takeoff"), 1U);
+  EXPECT_EQ(sut.flight(), FlightState::flying);
+}
+
+TEST(TelloLink, RepeatedLandWhileLandedIsIgnored) {
+  TelloLink sut;
+  SimulatedTello drone(sut);
+  sut.start(0.0);
+  drone.collect(0.0);
+  sut.request(Mission::takeoff, 0.0);
+  drone.run_until(1.0);
+  sut.request(Mission::land, 1.0);
+  sut.request(Mission::land, 1.0);
+  drone.collect(1.0);
+  drone.run_until(2.0);
+
+  sut.request(Mission::land, 2.0);
+  drone.collect(2.0);
+  drone.run_until(3.0);
+
+  EXPECT_EQ(drone.count("land"), 1U);
+  EXPECT_EQ(sut.flight(), FlightState::landed);
+}
+
+TEST(TelloLink, RefusedTakeoffAfterARestartKeepsTheDroneAlive) {
+  // The restarted bridge does not know the drone flies; the drone refuses the takeoff. The link
+  // must keep sending rc rather than assume the drone landed.
+  TelloLinkParams params;
+  params.land_after_s = 100.0;
+  TelloLink sut(params);
+  SimulatedTello drone(sut);
+  drone.replies["takeoff"] = "error Motor stop";
+  sut.start(0.0);
+  drone.collect(0.0);
+  sut.request(Mission::takeoff, 0.0);
+
+  drone.run_until(5.0);
+
+  EXPECT_EQ(sut.flight(), FlightState::unknown);
+  EXPECT_GE(drone.count("rc 0 0 0 0"), 3U);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 //   at least min_command_interval_s apart; each waits for `ok` up to its timeout and is re-sent
 //   up to max_attempts times. Any other reply (`error …`, `unknown command: …`) is surfaced as
 //   an event and ends the command (no retry). `emergency` jumps the queue and is sent at once.
+//   A takeoff while flying, a land while landed and a mission already queued are ignored, so
+//   repeated mission samples (heartbeats) are harmless.
 // - `rc` (no reply) is rate-limited to one per rc_min_interval_s and is sent only while the
 //   drone may be airborne (flying, or unknown after a restart) and no reply is awaited.
 //   The current rc is re-sent every rc_resend_period_s so the Tello's 15 s auto-land never
@@ -115,6 +117,7 @@ class TelloLink {
   TelloLinkParams params_;
   LinkPhase phase_ = LinkPhase::failed;
   FlightState flight_ = FlightState::unknown;
+  FlightState flight_before_takeoff_ = FlightState::unknown;
   bool started_ = false;
   std::optional<Pending> in_flight_;
   std::deque<Pending> queue_;
