@@ -32,9 +32,10 @@ add_executable(flock_test_bridges_loopback
   ${_bridges_dir}/natnet_client_loopback_test.cpp
   ${_bridges_dir}/natnet_server_loopback_test.cpp
   ${_bridges_dir}/tello_driver_loopback_test.cpp
+  ${_bridges_dir}/virtual_lab_loopback_test.cpp
 )
 target_link_libraries(flock_test_bridges_loopback PRIVATE
-  flock::natnet_client flock::natnet_server flock::tello_udp GTest::gtest_main)
+  flock::natnet_client flock::natnet_server flock::tello_udp flock::virtual_lab GTest::gtest_main)
 target_compile_definitions(flock_test_bridges_loopback PRIVATE
   FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
 gtest_discover_tests(flock_test_bridges_loopback PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
