@@ -75,7 +75,7 @@ def run_size(bin_dir, n, duration, domain, tmp):
         if not line:
             break
         lines.append(line)
-        if t_start is None and "START" in line:
+        if t_start is None and line.startswith("t="):  # first progress line: START was sent
             t_start = time.time()
             break
     # Steady window: from 5 s after START to 5 s before the end.

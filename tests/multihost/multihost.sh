@@ -4,7 +4,8 @@
 # carry data past a cut link), agents spread over the hosts:
 #   host 1: flock-sim, flock-leader, agent 2, the monitor (flock-swarm --attach)
 #   host 2: agents 3, 4          host 3: agents 5, 6
-# MODE multicast: SPDP multicast discovery; MODE discovery-server: `fastdds discovery` on host 1.
+# MODE multicast: SPDP multicast discovery; MODE discovery-server: a Fast DDS Discovery Server
+# (`fastdds discovery`, i.e. fast-discovery-server from fastdds-tools) on host 1.
 # After the swarm flies, host 3's link is cut: its agents lose their poses, hover and land, while
 # the others keep flocking safely. Needs root; exits 77 (skipped) otherwise. The namespaces are
 # always deleted (trap).
@@ -20,10 +21,12 @@ TAG="fm$$"
 BR="${TAG}-br"
 HOSTS=("${TAG}-h1" "${TAG}-h2" "${TAG}-h3")
 PIDS=()
+ns_pids() { for ns in "${HOSTS[@]}" "$BR"; do ip netns pids "$ns" 2> /dev/null || true; done; }
 cleanup() {
-  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done
-  sleep 0.5
-  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill -9 "$p" 2> /dev/null || true; done
+  # Everything this test started runs inside its namespaces: stop exactly those processes.
+  for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done
+  sleep 1
+  for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill -9 "$p" 2> /dev/null || true; done
   wait 2> /dev/null || true
   for ns in "${HOSTS[@]}" "$BR"; do ip netns del "$ns" 2> /dev/null || true; done
 }
@@ -58,17 +61,19 @@ if [ "$MODE" = "discovery-server" ]; then
   PROFILES="$WORK/profiles.xml"
   sed 's#<address>127.0.0.1</address><port>11811</port>#<address>10.77.0.11</address><port>11811</port>#' \
     "$SRC/config/dds/flock_profiles.xml" > "$PROFILES"
-  ip netns exec "${HOSTS[0]}" fastdds discovery -i 0 -l 10.77.0.11 -p 11811 > "$WORK/run/logs/discovery-server.log" 2>&1 &
+  # fast-discovery-server is what `fastdds discovery` runs (fastdds-tools); started directly so
+  # that its pid is the server's.
+  ip netns exec "${HOSTS[0]}" fast-discovery-server -i 0 -l 10.77.0.11 -p 11811 > "$WORK/run/logs/discovery-server.log" 2>&1 &
   PIDS+=($!)
   sleep 1
 elif [ "$MODE" != "multicast" ]; then
   fail "MODE is multicast or discovery-server"
 fi
 COMMON=(--domain 120 --swarm multihost --dds-profile "$PROFILE" --dds-profiles-file "$PROFILES" --preset paper-tuned --log-level info)
-on() { local h=$1; shift; ip netns exec "${HOSTS[$((h - 1))]}" "$@"; }
+on() { local h=$1; shift; exec ip netns exec "${HOSTS[$((h - 1))]}" "$@"; }
 start() {  # start HOST NAME CMD...
   local h=$1 name=$2; shift 2
-  on "$h" "$@" "${COMMON[@]}" > "$WORK/run/logs/$name.log" 2>&1 &
+  ( on "$h" "$@" "${COMMON[@]}" > "$WORK/run/logs/$name.log" 2>&1 ) &
   PIDS+=($!)
 }
 start 1 sim "$BIN/flock-sim" --vehicles 6 --status-file "$WORK/run/status/sim.json"
@@ -76,8 +81,8 @@ start 1 leader "$BIN/flock-leader" --status-file "$WORK/run/status/leader.json"
 start 1 agent-2 "$BIN/flock-agent" --id 2 --status-file "$WORK/run/status/agent-2.json"
 for id in 3 4; do start 2 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
 for id in 5 6; do start 3 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
-on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 20 --out "$WORK/run" --no-plot \
-  "${COMMON[@]}" > "$WORK/swarm.out" 2>&1 &
+( on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 20 --out "$WORK/run" --no-plot \
+  "${COMMON[@]}" > "$WORK/swarm.out" 2>&1 ) &
 MON=$!
 PIDS+=($MON)
 for _ in $(seq 150); do grep -q "START" "$WORK/swarm.out" 2> /dev/null && break; sleep 0.2; done
