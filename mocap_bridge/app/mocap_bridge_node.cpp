@@ -60,6 +60,12 @@ void MocapBridgeNode::publish(const natnet::FrameOfData& frame) {
 }
 
 void MocapBridgeNode::report(double now_s) {
+  const auto& cs = client_.stats();
+  if (cs.foreign_datagrams > foreign_reported_ && limiter_.allow("foreign")) {
+    log_->warn("{} datagrams from {} dropped: only {} is trusted (is --server-ip Motive's Local Interface?)",
+               cs.foreign_datagrams - foreign_reported_, cs.last_foreign_source.to_string(), options_.natnet.server_ip);
+    foreign_reported_ = cs.foreign_datagrams;
+  }
   const double silence_s = last_frame_s_ ? now_s - *last_frame_s_ : 0.0;
   if (last_frame_s_ && silence_s > options_.stream_timeout_s && !stream_lost_logged_) {
     log_->warn("no NatNet frame for {:.2f} s: agents will hover, then land", silence_s);

@@ -49,6 +49,7 @@ class MocapBridgeNode {
   std::uint64_t untracked_ = 0;
   std::uint64_t unmapped_ = 0;
   std::uint64_t invalid_ = 0;
+  std::uint64_t foreign_reported_ = 0;
   std::optional<double> last_frame_s_;
   double last_stats_s_ = 0.0;
   bool stream_lost_logged_ = false;

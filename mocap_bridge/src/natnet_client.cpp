@@ -55,6 +55,7 @@ void NatNetClient::handle(std::span<const std::byte> datagram, const udp::Receiv
   ++stats_.datagrams;
   if (from.from.address != server_.address) {
     ++stats_.foreign_datagrams;
+    stats_.last_foreign_source = from.from;
     return;
   }
   if (from.truncated) ++stats_.oversized_datagrams;

@@ -139,6 +139,7 @@ TEST(NatNetClientLoopback, DatagramsFromAForeignAddressAreDropped) {
 
   EXPECT_EQ(frames, 0U) << "the fake Motive never sent a frame";
   EXPECT_GT(sut.stats().foreign_datagrams, 0U);
+  EXPECT_EQ(sut.stats().last_foreign_source.address, 0x7F000005U);
 }
 
 TEST(NatNetClientLoopback, VersionOverrideParsesFramesWithoutServerInfo) {

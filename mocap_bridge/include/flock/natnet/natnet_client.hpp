@@ -32,6 +32,7 @@ struct NatNetClientConfig {
 struct ClientStats {
   std::uint64_t datagrams = 0;
   std::uint64_t foreign_datagrams = 0;  ///< not from the server's address: dropped
+  udp::Endpoint last_foreign_source;
   std::uint64_t oversized_datagrams = 0;
   std::uint64_t connects_sent = 0;
   std::uint64_t keepalives_sent = 0;
