@@ -1,6 +1,7 @@
 // Tello state strings: the two real samples of protocols.md, tolerance of unknown keys, and
 // malformed packets counted and dropped.
 
+#include "flock/tello/drone_map.hpp"
 #include "flock/tello/state.hpp"
 
 #include <gtest/gtest.h>
@@ -124,6 +125,22 @@ TEST(TelloState, DecoderCountsMalformedAndDropsThem) {
   EXPECT_EQ(sut.stats().rejected(StateErrorReason::bad_number), 1U);
   EXPECT_EQ(sut.stats().rejected(StateErrorReason::missing_key), 1U);
   EXPECT_EQ(sut.stats().rejected_total(), 2U);
+}
+
+TEST(TelloDroneMap, ParsesVehicleEqualsAddressWithOptionalPort) {
+  const auto plain = parse_drone_mapping("2=192.168.10.1");
+  const auto with_port = parse_drone_mapping("3=127.0.0.3:9000");
+
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_EQ(plain->vehicle_id, 2);
+  EXPECT_EQ(plain->ip, "192.168.10.1");
+  EXPECT_FALSE(plain->port.has_value());
+  ASSERT_TRUE(with_port.has_value());
+  EXPECT_EQ(with_port->port, 9000);
+  for (const char* bad : {"2", "=1.2.3.4", "0=1.2.3.4", "2=1.2.3", "2=1.2.3.256", "2=a.b.c.d", "2=1.2.3.4:0",
+                          "2=1.2.3.4:70000"}) {
+    EXPECT_FALSE(parse_drone_mapping(bad).has_value()) << bad;
+  }
 }
 
 }  // namespace
