@@ -1,19 +1,10 @@
 #include "flock/core/mrf_params.hpp"
 
 #include <cmath>
-#include <sstream>
+#include "flock/core/detail/param_check.hpp"
 
 namespace flock::core {
-namespace {
-
-std::unexpected<ParamError> refuse(const char* field, double value, const char* rule) {
-  std::ostringstream msg;
-  msg << field << " = " << value << " is out of range: " << rule;
-  return std::unexpected(ParamError{field, msg.str()});
-}
-
-}  // namespace
-
+using detail::refuse;
 double MrfParams::desired_distance_m() const {
   return std::log((repulsion_gain / repulsion_range_m) / (attraction_gain / attraction_range_m)) /
          (1.0 / repulsion_range_m - 1.0 / attraction_range_m);

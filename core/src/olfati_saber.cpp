@@ -4,21 +4,10 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
+#include "flock/core/detail/param_check.hpp"
 
 namespace flock::core {
-namespace {
-
-std::unexpected<ParamError> refuse(const char* field, double value, const char* rule) {
-  std::ostringstream msg;
-  msg << field << " = " << value << " is out of range: " << rule;
-  return std::unexpected(ParamError{field, msg.str()});
-}
-
-bool finite(const VehicleState& s) { return s.position_m.allFinite() && s.velocity_mps.allFinite(); }
-
-}  // namespace
-
+using detail::refuse;
 double sigma_norm(const Vec3& z, double epsilon) {
   return (std::sqrt(1.0 + epsilon * z.squaredNorm()) - 1.0) / epsilon;
 }
@@ -55,7 +44,7 @@ ControlOutput OlfatiSaberController::step(const VehicleState& self, std::span<co
                                           const std::optional<VehicleState>& leader, double dt_s) const {
   const OlfatiSaberParams& p = params_;
   ControlOutput out;
-  if (!finite(self) || !std::isfinite(dt_s) || dt_s <= 0.0) {
+  if (!detail::finite_motion(self) || !std::isfinite(dt_s) || dt_s <= 0.0) {
     out.valid = false;
     return out;
   }
@@ -79,8 +68,8 @@ ControlOutput OlfatiSaberController::step(const VehicleState& self, std::span<co
     u += p.consensus_gain * rho * (other.velocity_mps - self.velocity_mps);
   };
   for (const auto& n : neighbours)
-    if (n.id != self.id && finite(n)) alpha(n);
-  if (leader && finite(*leader)) {
+    if (n.id != self.id && detail::finite_motion(n)) alpha(n);
+  if (leader && detail::finite_motion(*leader)) {
     alpha(*leader);
     u -= p.leader_position_gain * (self.position_m - leader->position_m);
     u -= p.leader_velocity_gain * (self.velocity_mps - leader->velocity_mps);

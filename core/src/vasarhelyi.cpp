@@ -3,21 +3,10 @@
 #include "flock/core/potentials.hpp"
 
 #include <cmath>
-#include <sstream>
+#include "flock/core/detail/param_check.hpp"
 
 namespace flock::core {
-namespace {
-
-std::unexpected<ParamError> refuse(const char* field, double value, const char* rule) {
-  std::ostringstream msg;
-  msg << field << " = " << value << " is out of range: " << rule;
-  return std::unexpected(ParamError{field, msg.str()});
-}
-
-bool finite(const VehicleState& s) { return s.position_m.allFinite() && s.velocity_mps.allFinite(); }
-
-}  // namespace
-
+using detail::refuse;
 std::expected<void, ParamError> VasarhelyiParams::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!non_negative(flock_speed_mps)) return refuse("flock_speed_mps", flock_speed_mps, "must be >= 0");
@@ -53,7 +42,7 @@ ControlOutput VasarhelyiController::step(const VehicleState& self, std::span<con
                                          const std::optional<VehicleState>& leader, double dt_s) const {
   const VasarhelyiParams& p = params_;
   ControlOutput out;
-  if (!finite(self) || !std::isfinite(dt_s) || dt_s <= 0.0) {
+  if (!detail::finite_motion(self) || !std::isfinite(dt_s) || dt_s <= 0.0) {
     out.valid = false;
     return out;
   }
@@ -77,8 +66,8 @@ ControlOutput VasarhelyiController::step(const VehicleState& self, std::span<con
       v_des += weight * p.cohesion_gain_per_s * (d - p.cohesion_range_m) * r / d;
   };
   for (const auto& n : neighbours)
-    if (n.id != self.id && finite(n)) interact(n, 1.0);
-  if (leader && finite(*leader)) interact(*leader, p.leader_gain);
+    if (n.id != self.id && detail::finite_motion(n)) interact(n, 1.0);
+  if (leader && detail::finite_motion(*leader)) interact(*leader, p.leader_gain);
 
   const double n_des = v_des.norm();
   if (n_des > p.max_speed_mps) v_des *= p.max_speed_mps / n_des;

@@ -1,7 +1,7 @@
 #include "flock/sim/vehicle_model.hpp"
 
 #include <cmath>
-#include <sstream>
+#include "flock/core/detail/param_check.hpp"
 
 namespace flock::sim {
 namespace {
@@ -79,13 +79,9 @@ class TelloModel final : public VehicleModel {
   Vec3 active_ = Vec3::Zero();
 };
 
-std::unexpected<core::ParamError> refuse(const char* field, double value, const char* rule) {
-  std::ostringstream msg;
-  msg << field << " = " << value << " is out of range: " << rule;
-  return std::unexpected(core::ParamError{field, msg.str()});
-}
-
 }  // namespace
+
+using core::detail::refuse;
 
 std::expected<void, core::ParamError> VehicleModelParams::validate() const {
   if (kind != "ideal" && kind != "tello")
