@@ -63,6 +63,11 @@ std::optional<tello::EmulatedFlight> VirtualLab::flight(int vehicle_id) const {
   return it->second.emulator().flight();
 }
 
+const tello::TelloEmulatorEndpoint* VirtualLab::drone(int vehicle_id) const {
+  const auto it = drones_.find(vehicle_id);
+  return it == drones_.end() ? nullptr : &it->second;
+}
+
 void VirtualLab::set_state(int vehicle_id, const tello::TelloState& state) {
   if (const auto it = drones_.find(vehicle_id); it != drones_.end()) it->second.set_state(state);
 }

@@ -48,6 +48,8 @@ class VirtualLab {
   /// unknown vehicle.
   [[nodiscard]] std::optional<tello::WorldVelocity> commanded_velocity(int vehicle_id, double yaw_enu_rad) const;
   [[nodiscard]] std::optional<tello::EmulatedFlight> flight(int vehicle_id) const;
+  /// The vehicle's emulated Tello (rc in force, last command time, counters); nullptr if unknown.
+  [[nodiscard]] const tello::TelloEmulatorEndpoint* drone(int vehicle_id) const;
   void set_state(int vehicle_id, const tello::TelloState& state);
   [[nodiscard]] std::string tello_ip(int vehicle_id) const;
   [[nodiscard]] udp::Endpoint natnet_command_endpoint() const { return server_.command_endpoint(); }

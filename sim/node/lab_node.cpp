@@ -1,0 +1,313 @@
+#include "lab_node.hpp"
+
+#include "flock/common/dds/clock.hpp"
+
+#include <flock/experiment/experiment.hpp>
+#include <flock/natnet/frame_conversion.hpp>
+#include <flock/udp/udp_socket.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace flock::simnode {
+namespace {
+
+using dds::mono_now_s;
+
+double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
+
+std::string_view flight_name(tello::EmulatedFlight f) {
+  switch (f) {
+    case tello::EmulatedFlight::landed: return "landed";
+    case tello::EmulatedFlight::taking_off: return "taking-off";
+    case tello::EmulatedFlight::flying: return "flying";
+    case tello::EmulatedFlight::landing: return "landing";
+    case tello::EmulatedFlight::motors_off: return "motors-off";
+  }
+  return "?";
+}
+
+std::expected<void, std::string> require_loopback(const std::string& what, const std::string& ip) {
+  const auto a = udp::parse_ipv4(ip);
+  if (!a) return std::unexpected(what + " '" + ip + "': " + a.error().message);
+  if ((*a >> 24) != 127U) return std::unexpected(what + " '" + ip + "' is not a loopback address (127.0.0.0/8)");
+  return {};
+}
+
+natnet::Quatd yaw_quaternion(double yaw_rad) {
+  return natnet::Quatd{0.0, 0.0, std::sin(yaw_rad / 2.0), std::cos(yaw_rad / 2.0)};
+}
+
+}  // namespace
+
+void add_lab_options(CLI::App& app, LabOptions& lab) {
+  app.add_flag("--emulate-lab", lab.enabled,
+               "Virtual lab: stream poses as NatNet and fly on emulated Tellos (no DDS; run both bridges)");
+  app.add_option("--lab-natnet-ip", lab.natnet_ip, "Emulated Motive address (loopback)")->capture_default_str();
+  app.add_option("--lab-command-port", lab.natnet_command_port, "Emulated Motive command port")->capture_default_str();
+  app.add_option("--lab-data-port", lab.natnet_data_port, "Emulated Motive data port (multicast)")->capture_default_str();
+  app.add_option("--lab-multicast-group", lab.multicast_group, "NatNet multicast group")->capture_default_str();
+  app.add_flag("--lab-unicast", lab.unicast, "Stream frames by unicast to connected clients");
+  app.add_option("--lab-natnet-version", lab.natnet_version, "NatNet version streamed (2.x..4.x)")->capture_default_str();
+  app.add_option("--lab-up-axis", lab.up_axis, "Up axis of the emulated Motive: y or z")->capture_default_str();
+  app.add_option("--lab-natnet-rate-hz", lab.natnet_rate_hz, "NatNet frame rate")->capture_default_str();
+  app.add_option("--lab-tello-base-ip", lab.tello_base_ip, "Vehicle N's Tello is at this address + N (loopback)")
+      ->capture_default_str();
+  app.add_option("--lab-tello-port", lab.tello_port, "Tello command port of every emulated drone")->capture_default_str();
+  app.add_option("--lab-state-port", lab.state_port, "Port the emulated drones send their state to")
+      ->capture_default_str();
+  app.add_option("--lab-takeoff-s", lab.takeoff_s, "Emulated takeoff duration")->capture_default_str();
+  app.add_option("--lab-land-s", lab.land_s, "Emulated landing duration")->capture_default_str();
+  app.add_option("--lab-yaw-step-deg", lab.yaw_step_deg, "Vehicle N faces (N-1)*STEP degrees (ENU)")
+      ->capture_default_str();
+  app.add_option("--lab-stop-natnet-after-s", lab.stop_natnet_after_s,
+                 "Fault injection: stop the NatNet stream this long after every vehicle flies");
+}
+
+LabNode::LabNode(const config::Preset& preset, LabOptions options, double physics_period_s, std::string status_file,
+                 lab::VirtualLab lab)
+    : preset_(preset),
+      options_(std::move(options)),
+      physics_period_s_(physics_period_s),
+      log_(dds::make_logger("sim")),
+      status_(std::move(status_file)),
+      lab_(std::move(lab)) {}
+
+std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const config::Preset& preset, int vehicles,
+                                                                     unsigned seed, double physics_period_s,
+                                                                     std::string status_file, LabOptions o) {
+  if (vehicles < 1 || vehicles > 254) return std::unexpected(std::string("--vehicles must be within 1..254"));
+  if (!(o.natnet_rate_hz > 0.0 && o.natnet_rate_hz <= 1000.0)) {
+    return std::unexpected(std::string("--lab-natnet-rate-hz must be within (0, 1000]"));
+  }
+  if (!(o.takeoff_s > 0.0 && o.land_s > 0.0)) return std::unexpected(std::string("takeoff and land times must be > 0"));
+  if (auto ok = require_loopback("--lab-natnet-ip", o.natnet_ip); !ok) return std::unexpected(ok.error());
+  if (auto ok = require_loopback("--lab-tello-base-ip", o.tello_base_ip); !ok) return std::unexpected(ok.error());
+  const auto up = natnet::parse_up_axis(o.up_axis);
+  if (!up) return std::unexpected(up.error());
+  const auto version = natnet::parse_version(o.natnet_version);
+  if (!version) return std::unexpected(version.error());
+
+  config::Preset p = preset;
+  p.scenario.vehicles = vehicles;
+  auto starts = experiment::start_positions(p, seed);
+  if (!starts) return std::unexpected(starts.error());
+
+  lab::VirtualLabConfig lc;
+  for (int id = 1; id <= vehicles; ++id) {
+    lc.vehicle_ids.push_back(id);
+    natnet::RigidBodyDescription rb;
+    rb.name = "tello-" + std::to_string(id);
+    rb.id = id;
+    lc.natnet.rigid_bodies.push_back(rb);
+  }
+  lc.natnet.local_ip = o.natnet_ip;
+  lc.natnet.command_port = o.natnet_command_port;
+  lc.natnet.data_port = o.natnet_data_port;
+  lc.natnet.multicast_group = o.multicast_group;
+  lc.natnet.unicast = o.unicast;
+  lc.natnet.version = *version;
+  lc.up_axis = *up;
+  lc.tello_base_ip = o.tello_base_ip;
+  lc.tello_port = o.tello_port;
+  lc.state_port = o.state_port;
+  lc.tello.takeoff_s = o.takeoff_s;
+  lc.tello.land_s = o.land_s;
+  auto lab = lab::VirtualLab::create(lc);
+  if (!lab) return std::unexpected("virtual lab: " + lab.error());
+
+  std::unique_ptr<LabNode> self(new LabNode(p, o, physics_period_s, std::move(status_file), std::move(*lab)));
+  for (int i = 0; i < vehicles; ++i) {
+    auto model = sim::make_vehicle_model(p.vehicle, seed * 1000U + static_cast<unsigned>(i));
+    if (!model) return std::unexpected("vehicle model: " + model.error().field + ": " + model.error().message);
+    core::Vec3 ground = (*starts)[static_cast<std::size_t>(i)];
+    ground.z() = 0.0;  // a lab starts with every drone on the floor
+    (*model)->reset(ground, core::Vec3::Zero());
+    Vehicle v;
+    v.id = i + 1;
+    v.model = std::move(*model);
+    v.yaw_enu_rad = std::remainder(i * o.yaw_step_deg * std::numbers::pi / 180.0, 2.0 * std::numbers::pi);
+    self->vehicles_.push_back(std::move(v));
+  }
+  self->log_->info("virtual lab: {} vehicles ({} model), NatNet {}.{} {} at {}:{} ({} Hz, {}-up), Tellos at {}+N:{}",
+                   vehicles, p.vehicle.kind, version->major, version->minor, o.unicast ? "unicast" : "multicast",
+                   o.natnet_ip, self->lab_.natnet_command_endpoint().port, o.natnet_rate_hz,
+                   o.up_axis, o.tello_base_ip, o.tello_port);
+  self->log_->info("bridges for this lab:\n{}", self->lab_.bridge_flags() + " --mocap-rate-hz " +
+                                                    std::to_string(static_cast<int>(o.natnet_rate_hz)));
+  return self;
+}
+
+void LabNode::on_flight_change(Vehicle& v, tello::EmulatedFlight to, double now_s) {
+  log_->info("vehicle {}: {} -> {}", v.id, flight_name(v.flight), flight_name(to));
+  status_.event(wall_s(), "vehicle " + std::to_string(v.id) + " " + std::string(flight_name(to)));
+  if (natnet_stopped_s_ && to == tello::EmulatedFlight::landing && !v.landing_after_stop_s) {
+    v.landing_after_stop_s = wall_s();
+  }
+  v.flight = to;
+  v.transition_start_s = now_s;
+  v.transition_start_z_m = v.model->position_m().z();
+  if (to == tello::EmulatedFlight::motors_off || to == tello::EmulatedFlight::landed) {
+    core::Vec3 p = v.model->position_m();
+    p.z() = 0.0;
+    v.model->reset(p, core::Vec3::Zero());
+  }
+}
+
+void LabNode::step(double now_s, double dt_s) {
+  const double altitude_m = preset_.scenario.altitude_m;
+  for (auto& v : vehicles_) {
+    const auto flight = lab_.flight(v.id).value_or(tello::EmulatedFlight::landed);
+    if (flight != v.flight) on_flight_change(v, flight, now_s);
+    core::Vec3 p = v.model->position_m();
+    switch (v.flight) {
+      case tello::EmulatedFlight::landed:
+      case tello::EmulatedFlight::motors_off:
+        break;
+      case tello::EmulatedFlight::taking_off: {
+        const double f = std::clamp((now_s - v.transition_start_s) / options_.takeoff_s, 0.0, 1.0);
+        p.z() = v.transition_start_z_m + (altitude_m - v.transition_start_z_m) * f;
+        v.model->reset(p, core::Vec3::Zero());
+        break;
+      }
+      case tello::EmulatedFlight::landing: {
+        const double f = std::clamp((now_s - v.transition_start_s) / options_.land_s, 0.0, 1.0);
+        p.z() = v.transition_start_z_m * (1.0 - f);
+        v.model->reset(p, core::Vec3::Zero());
+        break;
+      }
+      case tello::EmulatedFlight::flying: {
+        const auto cmd = lab_.commanded_velocity(v.id, v.yaw_enu_rad).value_or(tello::WorldVelocity{});
+        const core::Vec3 c(cmd.vx_enu_mps, cmd.vy_enu_mps, cmd.vz_enu_mps);
+        if (natnet_stopped_s_ && !v.hover_after_stop_s && c.norm() == 0.0 && cmd.yaw_rate_enu_rad_s == 0.0) {
+          v.hover_after_stop_s = wall_s();
+        }
+        v.model->set_velocity_command(c, now_s - t0_s_);
+        v.model->advance(now_s - t0_s_, dt_s);
+        v.yaw_enu_rad = std::remainder(v.yaw_enu_rad + cmd.yaw_rate_enu_rad_s * dt_s, 2.0 * std::numbers::pi);
+        break;
+      }
+    }
+    v.max_speed_mps = std::max(v.max_speed_mps, v.model->velocity_mps().head<2>().norm());
+    if (v.position_at_stop_m) {
+      v.drift_after_stop_m = std::max(
+          v.drift_after_stop_m, (v.model->position_m() - *v.position_at_stop_m).head<2>().norm());
+    }
+  }
+  if (!all_flying_s_ && std::all_of(vehicles_.begin(), vehicles_.end(), [](const Vehicle& v) {
+        return v.flight == tello::EmulatedFlight::flying;
+      })) {
+    all_flying_s_ = now_s;
+    log_->info("every vehicle flies");
+    status_.event(wall_s(), "every vehicle flies");
+  }
+  if (all_flying_s_ && !natnet_stopped_s_ && options_.stop_natnet_after_s >= 0.0 &&
+      now_s - *all_flying_s_ >= options_.stop_natnet_after_s) {
+    natnet_stopped_s_ = now_s;
+    log_->warn("fault injection: NatNet stream stopped");
+    status_.event(wall_s(), "natnet stream stopped");
+    status_.set("natnet_stopped_t_s", wall_s());
+    for (auto& v : vehicles_) v.position_at_stop_m = v.model->position_m();
+  }
+}
+
+std::expected<void, std::string> LabNode::publish(double now_s) {
+  if (natnet_stopped_s_) return {};
+  std::vector<lab::LabVehiclePose> poses;
+  poses.reserve(vehicles_.size());
+  for (const auto& v : vehicles_) {
+    const auto& p = v.model->position_m();
+    poses.push_back(lab::LabVehiclePose{v.id, natnet::Vec3d{p.x(), p.y(), p.z()}, yaw_quaternion(v.yaw_enu_rad), true});
+  }
+  ++frames_;
+  return lab_.publish_poses(poses, now_s - t0_s_);
+}
+
+void LabNode::publish_tello_state() {
+  for (const auto& v : vehicles_) {
+    tello::TelloState s;
+    // The Tello's yaw is clockwise-positive from its own heading; report the ENU yaw negated.
+    s.yaw_deg = static_cast<int>(std::lround(-v.yaw_enu_rad * 180.0 / std::numbers::pi));
+    s.height_cm = static_cast<int>(std::lround(std::max(0.0, v.model->position_m().z()) * 100.0));
+    s.tof_cm = s.height_cm;
+    s.battery_pct = 87;
+    lab_.set_state(v.id, s);
+  }
+}
+
+void LabNode::write_status(double now_s) {
+  status_.set("node", std::string("sim"));
+  status_.set("mode", std::string("emulate-lab"));
+  status_.set("vehicles", static_cast<double>(vehicles_.size()));
+  status_.set("natnet_frames", static_cast<double>(frames_));
+  int landed = 0;
+  int flying = 0;
+  for (const auto& v : vehicles_) {
+    const std::string k = "vehicle_" + std::to_string(v.id) + "_";
+    landed += (v.flight == tello::EmulatedFlight::landed || v.flight == tello::EmulatedFlight::motors_off) ? 1 : 0;
+    flying += v.flight == tello::EmulatedFlight::flying ? 1 : 0;
+    status_.set(k + "flight", std::string(flight_name(v.flight)));
+    status_.set(k + "landed", v.flight == tello::EmulatedFlight::landed ? 1.0 : 0.0);
+    status_.set(k + "x_m", v.model->position_m().x());
+    status_.set(k + "y_m", v.model->position_m().y());
+    status_.set(k + "z_m", v.model->position_m().z());
+    status_.set(k + "max_speed_mps", v.max_speed_mps);
+    if (const auto* d = lab_.drone(v.id)) {
+      const auto& e = d->emulator();
+      status_.set(k + "tello_commands", static_cast<double>(d->commands_received()));
+      status_.set(k + "auto_landings", static_cast<double>(e.auto_landings()));
+      if (e.last_command_s()) status_.set(k + "last_command_age_s", now_s - t0_s_ - *e.last_command_s());
+      const auto rc = e.rc();
+      status_.set(k + "rc", tello::format_rc(rc));
+    }
+    if (v.hover_after_stop_s) status_.set(k + "hover_after_stop_t_s", *v.hover_after_stop_s);
+    if (v.landing_after_stop_s) status_.set(k + "landing_after_stop_t_s", *v.landing_after_stop_s);
+    if (v.position_at_stop_m) status_.set(k + "drift_after_stop_m", v.drift_after_stop_m);
+  }
+  status_.set("landed", landed);
+  status_.set("flying", flying);
+  status_.write();
+}
+
+int LabNode::run(dds::StopSignal& stop) {
+  const double frame_period_s = 1.0 / options_.natnet_rate_hz;
+  t0_s_ = mono_now_s();
+  double last = t0_s_;
+  double next_step = t0_s_ + physics_period_s_;
+  double next_frame = t0_s_;
+  double next_status = t0_s_;
+  dds::RateLimiter limiter{std::chrono::milliseconds(2000)};
+  while (!stop.stopped()) {
+    const double wait_s = std::min(next_step, next_frame) - mono_now_s();
+    const int timeout_ms = wait_s > 0 ? static_cast<int>(std::ceil(wait_s * 1e3)) : 0;
+    // The lab's clock is the scenario clock: seconds since the sim started.
+    if (auto ok = lab_.poll(mono_now_s() - t0_s_, timeout_ms); !ok && limiter.allow("poll")) {
+      log_->error("virtual lab: {}", ok.error());
+    }
+    const double now = mono_now_s();
+    if (now >= next_step) {
+      step(now, now - last);
+      last = now;
+      next_step += physics_period_s_;
+      if (next_step < now) next_step = now + physics_period_s_;  // overran: skip instead of bursting
+    }
+    if (now >= next_frame) {
+      publish_tello_state();
+      if (auto ok = publish(now); !ok && limiter.allow("frame")) log_->error("NatNet frame: {}", ok.error());
+      next_frame += frame_period_s;
+      if (next_frame < now) next_frame = now + frame_period_s;
+    }
+    if (now >= next_status) {
+      write_status(now);
+      next_status = now + 0.5;
+    }
+  }
+  write_status(mono_now_s());
+  log_->info("stopped after {} NatNet frames", frames_);
+  return 0;
+}
+
+}  // namespace flock::simnode
