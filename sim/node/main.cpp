@@ -1,4 +1,6 @@
-// flock-sim: simulated vehicles on DDS (see sim_node.hpp).
+// flock-sim: simulated vehicles on DDS (see sim_node.hpp), or behind an emulated lab (--emulate-lab,
+// see lab_node.hpp).
+#include "lab_node.hpp"
 #include "sim_node.hpp"
 
 #include "flock/common/dds/cli.hpp"
@@ -18,6 +20,8 @@ int main(int argc, char** argv) {
   app.add_option("--land-after-no-command-s", options.land_after_no_command_s,
                  "A vehicle whose commands stopped this long lands")->capture_default_str();
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
+  flock::simnode::LabOptions lab;
+  flock::simnode::add_lab_options(app, lab);
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& d : drops) {
@@ -34,6 +38,14 @@ int main(int argc, char** argv) {
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
   auto preset = flock::config::load_preset(common.preset);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+  if (lab.enabled) {
+    auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,
+                                                    options.status_file, lab);
+    if (!lab_node) return flock::dds::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), 1;
+    flock::dds::StopSignal stop;
+    flock::dds::install_stop_handlers(stop);
+    return (*lab_node)->run(stop);
+  }
   auto node = flock::simnode::SimNode::create(*dds, *preset, options);
   if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), 1;
   flock::dds::StopSignal stop;
