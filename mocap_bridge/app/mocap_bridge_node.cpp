@@ -3,6 +3,9 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/logging.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace flock::mocap {
 
 std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::create(
@@ -37,7 +40,8 @@ void MocapBridgeNode::publish(const natnet::FrameOfData& frame) {
     log_->warn("frame {}: {} mapped rigid bodies not tracked; no pose published for them", frame.frame_number,
                extraction.untracked);
   }
-  const std::int64_t stamp_ns = dds::wall_now_ns();
+  const double rx_wall_s = static_cast<double>(dds::wall_now_ns()) * 1e-9;
+  const auto stamp_ns = static_cast<std::int64_t>(std::llround(stamp_wall_s(frame, rx_wall_s) * 1e9));
   for (const auto& pose : extraction.poses) {
     msg::MocapPose sample;
     sample.id(static_cast<std::uint32_t>(pose.vehicle_id));
@@ -57,6 +61,22 @@ void MocapBridgeNode::publish(const natnet::FrameOfData& frame) {
       log_->error("pose write failed for vehicle {}", pose.vehicle_id);
     }
   }
+}
+
+double MocapBridgeNode::stamp_wall_s(const natnet::FrameOfData& frame, double rx_wall_s) {
+  constexpr double kDriftAllowance = 1e-3;  // s per s: far above any crystal's drift
+  constexpr double kResync_s = 0.5;
+  const double t = frame.timestamp_s;
+  const double offset = rx_wall_s - t;
+  const bool increasing = std::isfinite(t) && last_frame_time_s_ && t > *last_frame_time_s_;
+  if (!clock_offset_s_ || !increasing || offset < *clock_offset_s_ || offset - *clock_offset_s_ > kResync_s) {
+    clock_offset_s_ = offset;
+  } else {
+    clock_offset_s_ = std::min(offset, *clock_offset_s_ + kDriftAllowance * (rx_wall_s - last_rx_wall_s_));
+  }
+  last_frame_time_s_ = t;
+  last_rx_wall_s_ = rx_wall_s;
+  return std::isfinite(t) ? t + *clock_offset_s_ : rx_wall_s;
 }
 
 void MocapBridgeNode::report(double now_s) {

@@ -4,6 +4,11 @@
 // vehicle id from the body map. Untracked bodies publish nothing, so the agents' pose deadline
 // and their hover/land failsafe take over. Rejected packets and lost streams are logged once
 // per period with their reason. Runs on the caller's thread until the StopSignal fires.
+// Stamps: Motive's frame timestamp mapped to this host's wall clock by the smallest offset seen
+// (receipt time - frame time, allowed to creep up 1 ms/s for clock drift), so frames that the
+// scheduler delivers in a burst keep their real spacing and the agents' finite-difference
+// velocity does not spike; a timestamp that does not increase, or an offset jump of more than
+// 0.5 s (Motive restarted), falls back to the receipt time and resynchronises.
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/participant.hpp"
@@ -37,6 +42,7 @@ class MocapBridgeNode {
  private:
   MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client);
   void publish(const natnet::FrameOfData& frame);
+  [[nodiscard]] double stamp_wall_s(const natnet::FrameOfData& frame, double rx_wall_s);
   void report(double now_s);
 
   MocapBridgeOptions options_;
@@ -53,6 +59,9 @@ class MocapBridgeNode {
   std::optional<double> last_frame_s_;
   double last_stats_s_ = 0.0;
   bool stream_lost_logged_ = false;
+  std::optional<double> clock_offset_s_;     ///< wall - Motive time, the smallest seen (see above)
+  std::optional<double> last_frame_time_s_;  ///< Motive time of the previous frame
+  double last_rx_wall_s_ = 0.0;
 };
 
 }  // namespace flock::mocap

@@ -136,8 +136,9 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
                    vehicles, p.vehicle.kind, version->major, version->minor, o.unicast ? "unicast" : "multicast",
                    o.natnet_ip, self->lab_.natnet_command_endpoint().port, o.natnet_rate_hz,
                    o.up_axis, o.tello_base_ip, o.tello_port);
-  self->log_->info("bridges for this lab:\n{}", self->lab_.bridge_flags() + " --mocap-rate-hz " +
-                                                    std::to_string(static_cast<int>(o.natnet_rate_hz)));
+  std::string flags = self->lab_.bridge_flags();  // "mocap line\ntello line"
+  flags.insert(flags.find('\n'), " --mocap-rate-hz " + std::to_string(static_cast<int>(o.natnet_rate_hz)));
+  self->log_->info("bridges for this lab (add --domain/--swarm/--preset):\n{}", flags);
   return self;
 }
 

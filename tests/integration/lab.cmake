@@ -1,0 +1,24 @@
+# Virtual-lab integration tests: flock-sim --emulate-lab with both bridge executables, the leader
+# and the agents as real processes on loopback (UDP on 127.0.0.0/8, DDS on its own domain per
+# test: 131..133). They load the CPU, so they run serially. Each asserts on the files written.
+# Included from tests/integration/CMakeLists.txt (DDS builds only).
+if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge AND TARGET flock-swarm)
+  set(FLOCK_LAB_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/lab)
+  set(FLOCK_LAB_IT_TESTS
+    lab_flight:131:120
+    lab_natnet_loss:132:90
+    lab_tello_restart:133:90
+  )
+  foreach(entry ${FLOCK_LAB_IT_TESTS})
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 name)
+    list(GET parts 1 domain)
+    list(GET parts 2 timeout_s)
+    if(EXISTS ${FLOCK_LAB_IT_DIR}/${name}.sh)
+      add_test(NAME ${name}
+        COMMAND bash ${FLOCK_LAB_IT_DIR}/${name}.sh $<TARGET_FILE_DIR:flock-swarm>
+                ${CMAKE_CURRENT_BINARY_DIR}/${name} ${domain})
+      set_tests_properties(${name} PROPERTIES LABELS "integration;lab" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
+    endif()
+  endforeach()
+endif()

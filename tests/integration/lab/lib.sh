@@ -1,0 +1,127 @@
+# Shared helpers of the virtual-lab integration tests (sourced). Each test runs the real processes
+# of a lab flight on loopback only: `flock-sim --emulate-lab` (emulated Motive + one emulated Tello
+# per vehicle at 127.0.1.N), flock-mocap-bridge, flock-tello-bridge, flock-leader and the agents on
+# their own DDS domain, and asserts on the files they write (summary.json of `flock-swarm
+# --attach`, status/*.json, logs). Expected values come from the issue and the architecture
+# (config.hpp failsafe defaults, the preset), never from the code under test.
+# Usage: source lib.sh BIN_DIR WORK_DIR DOMAIN
+set -euo pipefail
+BIN="${1:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
+WORK="${2:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
+DOMAIN="${3:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
+SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
+PRESET="${PRESET:-experiment}"
+VEHICLES="${VEHICLES:-5}"
+RUN="$WORK/run"
+rm -rf "$WORK"
+mkdir -p "$RUN/logs" "$RUN/status"
+# Ports of this test's lab (one set per domain, so lab tests never share a socket).
+NATNET_PORT=$((20000 + DOMAIN * 10))
+TELLO_PORT=$((NATNET_PORT + 2))
+STATE_PORT=$((NATNET_PORT + 3))
+COMMON=(--domain "$DOMAIN" --swarm it-lab --preset "$PRESET" --log-level info)
+declare -A PID=()
+cleanup() {
+  for name in "${!PID[@]}"; do
+    kill "${PID[$name]}" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# start NAME BINARY ARGS...: one process, output to logs/NAME.log.
+start() {
+  local name="$1" bin="$2"
+  shift 2
+  "$BIN/$bin" "$@" > "$RUN/logs/$name.log" 2>&1 &
+  PID[$name]=$!
+}
+
+mocap_args() {
+  local a=(--server-ip 127.0.0.1 --local-ip 127.0.0.1 --command-port "$NATNET_PORT" --unicast --up-axis y
+           --mocap-rate-hz 120)
+  for i in $(seq 1 "$VEHICLES"); do a+=(--body "$i:$i"); done
+  echo "${a[@]}"
+}
+tello_args() {
+  local a=(--tello-port "$TELLO_PORT" --state-port "$STATE_PORT" --local-ip 127.0.0.1)
+  for i in $(seq 1 "$VEHICLES"); do a+=(--drone "$i=127.0.1.$i"); done
+  echo "${a[@]}"
+}
+
+# start_lab [EXTRA SIM FLAGS...]: the whole lab, every vehicle on the floor. Vehicles face
+# different ways (72° apart), so the rc mapping with yaw is in the loop.
+start_lab() {
+  start sim flock-sim "${COMMON[@]}" --vehicles "$VEHICLES" --seed 1 --emulate-lab --lab-unicast \
+    --lab-natnet-ip 127.0.0.1 --lab-command-port "$NATNET_PORT" --lab-data-port $((NATNET_PORT + 1)) \
+    --lab-tello-port "$TELLO_PORT" --lab-state-port "$STATE_PORT" --lab-yaw-step-deg 72 \
+    --status-file "$RUN/status/sim.json" "$@"
+  sleep 0.5
+  # shellcheck disable=SC2046
+  start mocap-bridge flock-mocap-bridge "${COMMON[@]}" $(mocap_args)
+  # shellcheck disable=SC2046
+  start tello-bridge flock-tello-bridge "${COMMON[@]}" $(tello_args)
+  start leader flock-leader "${COMMON[@]}" --id 1 --status-file "$RUN/status/leader.json"
+  for i in $(seq 2 "$VEHICLES"); do
+    start "agent-$i" flock-agent "${COMMON[@]}" --id "$i" --status-file "$RUN/status/agent-$i.json"
+  done
+}
+
+# py EXPR: evaluates with `sim` = status/sim.json (or {}), st(name), events(name), log(name).
+py() {
+  python3 - "$RUN" "$1" <<'PY'
+import json, os, sys
+run, expr = sys.argv[1:3]
+def load(p):
+    try:
+        with open(p) as f: return json.load(f)
+    except (OSError, ValueError): return {}
+def st(name): return load(os.path.join(run, "status", name + ".json"))
+def events(name): return [e["text"] for e in st(name).get("events", [])]
+def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
+sim = st("sim")
+s = load(os.path.join(run, "summary.json"))
+print(eval(expr))
+PY
+}
+
+# wait_for EXPR TIMEOUT_S MESSAGE: polls py EXPR until it prints True.
+wait_for() {
+  local end=$((SECONDS + $2))
+  while [ "$(py "$1")" != "True" ]; do
+    [ $SECONDS -lt $end ] || fail "$3 (waited $2 s for: $1)"
+    sleep 0.2
+  done
+}
+
+# check EXPR MESSAGE: one assertion, printed either way.
+check() {
+  local got
+  got="$(py "$1")"
+  if [ "$got" = "True" ]; then echo "ok:   $2   [$1]"; else echo "FAIL: $2   [$1]" >&2; exit 1; fi
+}
+
+ctl() { "$BIN/flock-ctl" "$@" "${COMMON[@]}" > /dev/null; }
+
+# takeoff: TAKEOFF to every drone through flock-tello-bridge; waits until the sim sees them fly.
+takeoff() {
+  wait_for "sim.get('vehicles') == $VEHICLES" 15 "the lab is up"
+  sleep 2  # the bridges' and agents' DDS discovery, the Tello handshakes
+  ctl takeoff --wait-s 3
+  wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off"
+}
+
+# Failsafe times: architecture defaults (config.hpp FailsafeParams) unless the preset sets them.
+failsafe() {
+  python3 - "$SRC" "$PRESET" "$1" <<'PY'
+import configparser, os, sys
+src, preset, key = sys.argv[1:4]
+fs = {"pose_timeout_s": 0.1, "land_after_s": 0.5, "leader_timeout_s": 0.3, "neighbour_timeout_s": 0.15}
+cp = configparser.ConfigParser(inline_comment_prefixes="#")
+cp.read(os.path.join(src, "config", "presets", preset + ".conf"))
+if cp.has_section("failsafe") and cp.has_option("failsafe", key): fs[key] = float(cp.get("failsafe", key))
+print(fs[key])
+PY
+}
