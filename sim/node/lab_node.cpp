@@ -211,7 +211,10 @@ void LabNode::step(double now_s, double dt_s) {
     log_->warn("fault injection: NatNet stream stopped");
     status_.event(wall_s(), "natnet stream stopped");
     status_.set("natnet_stopped_t_s", wall_s());
-    for (auto& v : vehicles_) v.position_at_stop_m = v.model->position_m();
+    for (auto& v : vehicles_) {
+      v.position_at_stop_m = v.model->position_m();
+      v.speed_at_stop_mps = v.model->velocity_mps().head<2>().norm();
+    }
   }
 }
 
@@ -266,7 +269,10 @@ void LabNode::write_status(double now_s) {
     }
     if (v.hover_after_stop_s) status_.set(k + "hover_after_stop_t_s", *v.hover_after_stop_s);
     if (v.landing_after_stop_s) status_.set(k + "landing_after_stop_t_s", *v.landing_after_stop_s);
-    if (v.position_at_stop_m) status_.set(k + "drift_after_stop_m", v.drift_after_stop_m);
+    if (v.position_at_stop_m) {
+      status_.set(k + "drift_after_stop_m", v.drift_after_stop_m);
+      status_.set(k + "speed_at_stop_mps", v.speed_at_stop_mps);
+    }
   }
   status_.set("landed", landed);
   status_.set("flying", flying);

@@ -74,6 +74,7 @@ class LabNode {
     std::optional<double> landing_after_stop_s;  ///< first landing after the stream stop
     std::optional<core::Vec3> position_at_stop_m;
     double drift_after_stop_m = 0.0;             ///< horizontal distance from where the stream stopped
+    double speed_at_stop_mps = 0.0;
     double max_speed_mps = 0.0;
   };
 
