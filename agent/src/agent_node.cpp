@@ -281,10 +281,29 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   core::Vec3 u = core::Vec3::Zero();
   std::vector<int> neighbours;
   const dds::Action action = machine_.action();
+  if (action == dds::Action::kHoldSeparated && !options_.leader) {
+    // Hold = hover in place while keeping separation: the leader (fresh, or its last known state if
+    // it is lost: its airframe is still there) enters the clique as a stationary vehicle, so v_l = 0.
+    bool have = false;
+    for (auto& n : others) {
+      if (n.role != core::Role::kLeader) continue;
+      n.velocity_mps.setZero();
+      n.last_input_mps2.setZero();
+      have = true;
+    }
+    for (const auto& [id, o] : others_) {
+      if (have || o.state.role() != msg::ROLE_LEADER) continue;
+      core::VehicleState n = dds::to_core(o.state, planar);
+      n.velocity_mps.setZero();
+      n.last_input_mps2.setZero();
+      others.push_back(n);
+      have = true;
+    }
+  }
   const bool guided = action == dds::Action::kFlock || (action == dds::Action::kHoldSeparated && !options_.leader);
   if (guided) {
     if (!guided_) guidance_->on_resume(self, now_s);
-    const auto g = guidance_->step(self, others, action == dds::Action::kFlock, now_s, dt_s_);
+    const auto g = guidance_->step(self, others, true, now_s, dt_s_);
     if (g.valid) {
       v = g.velocity_cmd_mps;
       u = g.input_mps2;

@@ -44,6 +44,14 @@ if cp.has_section("failsafe"):
 def rows():
     import csv
     with open(os.path.join(run, "timeseries.csv")) as f: return list(csv.DictReader(f))
+def pair_distances(exclude=(), until_t=float("inf")):
+    import collections, math
+    frames = collections.defaultdict(list)
+    for r in rows():
+        if float(r["t_s"]) <= until_t and int(r["id"]) not in exclude:
+            frames[r["t_s"]].append((float(r["px_m"]), float(r["py_m"]), float(r["pz_m"])))
+    out = [math.dist(a, b) for f in frames.values() for i, a in enumerate(f) for b in f[i + 1:]]
+    return out or [float("inf")]
 ok = eval(expr)
 print(("ok:   " if ok else "FAIL: ") + msg + "   [" + expr + "]")
 sys.exit(0 if ok else 1)

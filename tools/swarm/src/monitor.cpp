@@ -99,7 +99,7 @@ void Monitor::sample(double t_s, double now_s) {
   {
     std::lock_guard lock(mutex_);
     for (const auto& [id, s] : seen_) {
-      if (now_s - s.rx_s > 0.5) continue;
+      if (now_s - s.rx_s > 6.0 * preset_.mrf.period_s) continue;  // two deadlines late: not current
       common::RecordedVehicle v;
       v.state = dds::to_core(s.state, false);
       v.mode = std::string(dds::to_string(dds::from_msg(s.state.mode())));
@@ -107,7 +107,7 @@ void Monitor::sample(double t_s, double now_s) {
       frame.push_back(std::move(v));
     }
   }
-  if (frame.empty()) return;
+  if (frame.size() < 2) return;  // no pair to measure
   recorder_.record(t_s, frame);
   const auto& m = recorder_.last_metrics();
   msg::SwarmMetrics out;

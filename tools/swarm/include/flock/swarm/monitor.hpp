@@ -42,7 +42,7 @@ class Monitor {
   bool send_mission(dds::Mission mission, std::uint32_t target_id = 0);
   /// Vehicles whose state arrived within the last second.
   int vehicles_alive(double now_s) const;
-  /// Records one frame at scenario time t_s (vehicles with state fresher than 0.5 s).
+  /// Records one frame at scenario time t_s: vehicles whose state is at most two deadlines (6·Δt) old.
   void sample(double t_s, double now_s);
   Progress progress(double now_s) const;
   std::map<std::string, double> extras() const;

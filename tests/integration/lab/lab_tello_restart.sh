@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Killing flock-tello-bridge (SIGKILL: no goodbye `land`) and restarting it recovers without a stuck
+# motor (issue "Hardware bridges", Done when). While it is dead the drones keep their last rc; the
+# restarted bridge shakes hands again, does not replay the old TAKEOFF, keeps every drone alive
+# and flies the agents' commands again, so no drone auto-lands, lands, or keeps flying a stale rc.
+source "$(dirname "$0")/lib.sh" "$@"
+start_lab
+takeoff
+ctl start --wait-s 3
+sleep 8
+kill -KILL "${PID[tello-bridge]}"
+wait "${PID[tello-bridge]}" 2>/dev/null || true
+KILL_T=$(date +%s.%N)
+sleep 1.5
+# shellcheck disable=SC2046
+"$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-2.log" 2>&1 &
+PID[tello-bridge]=$!
+RESTART_T=$(date +%s.%N)
+sleep 10
+sleep 0.6  # status files are rewritten twice a second
+
+IDS="range(1, $VEHICLES + 1)"
+name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
+check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies"
+check "all(sim['vehicle_%d_auto_landings' % i] == 0 for i in $IDS)" "no Tello auto-landed (15 s without a command)"
+# Stuck motor: a drone still on a stale rc would have heard nothing since the kill. The restarted
+# bridge re-sends rc at least every rc_resend_s (1 s) and at the control rate while agents fly.
+check "all(sim['vehicle_%d_last_command_age_s' % i] <= 0.5 for i in $IDS)" "every Tello hears the restarted bridge"
+check "': takeoff' not in log('tello-bridge-2')" \
+      "the restarted bridge did not replay the old TAKEOFF"
+check "all(st($(name))['mode'] == 'FLOCKING' for i in $IDS)" "every agent flocks after the restart"
+check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.35 * 1.2 for i in $IDS)" "no vehicle ever flew faster than v_max (+20 %)"
+check "all(sim['vehicle_%d_z_m' % i] > 0.5 for i in $IDS)" "every vehicle at flight altitude"
+echo "bridge killed at $KILL_T, restarted at $RESTART_T"
