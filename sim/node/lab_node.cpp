@@ -192,6 +192,10 @@ void LabNode::step(double now_s, double dt_s) {
         break;
       }
     }
+    if (const auto* d = lab_.drone(v.id); d != nullptr && d->emulator().rc() != v.rc) {
+      v.rc = d->emulator().rc();
+      v.rc_changed_t_s = wall_s();
+    }
     v.max_speed_mps = std::max(v.max_speed_mps, v.model->velocity_mps().head<2>().norm());
     if (v.position_at_stop_m) {
       v.drift_after_stop_m = std::max(
@@ -267,6 +271,7 @@ void LabNode::write_status(double now_s) {
       const auto rc = e.rc();
       status_.set(k + "rc", tello::format_rc(rc));
     }
+    if (v.rc_changed_t_s) status_.set(k + "rc_changed_t_s", *v.rc_changed_t_s);
     if (v.hover_after_stop_s) status_.set(k + "hover_after_stop_t_s", *v.hover_after_stop_s);
     if (v.landing_after_stop_s) status_.set(k + "landing_after_stop_t_s", *v.landing_after_stop_s);
     if (v.position_at_stop_m) {

@@ -75,6 +75,8 @@ class LabNode {
     std::optional<core::Vec3> position_at_stop_m;
     double drift_after_stop_m = 0.0;             ///< horizontal distance from where the stream stopped
     double speed_at_stop_mps = 0.0;
+    tello::RcCommand rc;                          ///< the rc in force at the last step
+    std::optional<double> rc_changed_t_s;         ///< wall time the rc in force last changed
     double max_speed_mps = 0.0;
   };
 

@@ -6,8 +6,11 @@
 source "$(dirname "$0")/lib.sh" "$@"
 start_lab
 takeoff
-ctl start --wait-s 3
-sleep 8
+# flock-swarm --attach sends START and records the whole run (kill and restart included).
+"$BIN/flock-swarm" --attach --vehicles "$VEHICLES" --duration 21 --out "$RUN" --no-plot "${COMMON[@]}" \
+  > "$WORK/swarm.out" 2>&1 &
+SWARM=$!
+sleep 9
 kill -KILL "${PID[tello-bridge]}"
 wait "${PID[tello-bridge]}" 2>/dev/null || true
 KILL_T=$(date +%s.%N)
@@ -16,7 +19,7 @@ sleep 1.5
 "$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-2.log" 2>&1 &
 PID[tello-bridge]=$!
 RESTART_T=$(date +%s.%N)
-sleep 10
+wait "$SWARM" || fail "flock-swarm --attach exited $?"
 sleep 0.6  # status files are rewritten twice a second
 
 IDS="range(1, $VEHICLES + 1)"
@@ -26,9 +29,14 @@ check "all(sim['vehicle_%d_auto_landings' % i] == 0 for i in $IDS)" "no Tello au
 # Stuck motor: a drone still on a stale rc would have heard nothing since the kill. The restarted
 # bridge re-sends rc at least every rc_resend_s (1 s) and at the control rate while agents fly.
 check "all(sim['vehicle_%d_last_command_age_s' % i] <= 0.5 for i in $IDS)" "every Tello hears the restarted bridge"
+check "all(sim['vehicle_%d_rc_changed_t_s' % i] > $RESTART_T + 1.0 for i in $IDS)" \
+      "every drone's rc in force keeps changing with the agents' commands after the restart (not stuck)"
+check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone again"
 check "': takeoff' not in log('tello-bridge-2')" \
       "the restarted bridge did not replay the old TAKEOFF"
 check "all(st($(name))['mode'] == 'FLOCKING' for i in $IDS)" "every agent flocks after the restart"
 check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.35 * 1.2 for i in $IDS)" "no vehicle ever flew faster than v_max (+20 %)"
 check "all(sim['vehicle_%d_z_m' % i] > 0.5 for i in $IDS)" "every vehicle at flight altitude"
+check "s['unsafe_steps'] == 0 and s['d_min_m'] >= 0.2" "no unsafe step and d_min >= 0.2 m through the kill and the restart"
+py "'MEASURED (tello-bridge restart): order %.3f, d_min %.3f m, unsafe %d' % (s['order_mean'], s['d_min_m'], s['unsafe_steps'])"
 echo "bridge killed at $KILL_T, restarted at $RESTART_T"
