@@ -27,8 +27,9 @@ name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
 check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies"
 check "all(sim['vehicle_%d_auto_landings' % i] == 0 for i in $IDS)" "no Tello auto-landed (15 s without a command)"
 # Stuck motor: a drone still on a stale rc would have heard nothing since the kill. The restarted
-# bridge re-sends rc at least every rc_resend_s (1 s) and at the control rate while agents fly.
-check "all(sim['vehicle_%d_last_command_age_s' % i] <= 0.5 for i in $IDS)" "every Tello hears the restarted bridge"
+# bridge sends each new rc and re-sends an unchanged one every rc_resend_s (1 s, tello_bridge
+# README); 0.5 s of slack for a loaded machine and the status file's 0.5 s period.
+check "all(sim['vehicle_%d_last_command_age_s' % i] <= 1.0 + 0.5 for i in $IDS)" "every Tello hears the restarted bridge"
 check "all(sim['vehicle_%d_rc_changed_t_s' % i] > $RESTART_T + 1.0 for i in $IDS)" \
       "every drone's rc in force keeps changing with the agents' commands after the restart (not stuck)"
 check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone again"
