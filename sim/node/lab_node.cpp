@@ -86,6 +86,11 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
   if (!(o.takeoff_s > 0.0 && o.land_s > 0.0)) return std::unexpected(std::string("takeoff and land times must be > 0"));
   if (auto ok = require_loopback("--lab-natnet-ip", o.natnet_ip); !ok) return std::unexpected(ok.error());
   if (auto ok = require_loopback("--lab-tello-base-ip", o.tello_base_ip); !ok) return std::unexpected(ok.error());
+  if (const auto base = udp::parse_ipv4(o.tello_base_ip);
+      (((*base + static_cast<std::uint32_t>(vehicles)) >> 24) != 127U)) {
+    return std::unexpected("--lab-tello-base-ip '" + o.tello_base_ip + "' + " + std::to_string(vehicles) +
+                           " leaves 127.0.0.0/8");
+  }
   const auto up = natnet::parse_up_axis(o.up_axis);
   if (!up) return std::unexpected(up.error());
   const auto version = natnet::parse_version(o.natnet_version);

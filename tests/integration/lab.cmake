@@ -22,3 +22,15 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
     endif()
   endforeach()
 endif()
+# The virtual lab refuses addresses outside 127.0.0.0/8 before it opens a socket, so it can never
+# answer on a real lab network (the brief: loopback only).
+if(TARGET flock-sim)
+  add_test(NAME lab_refuses_non_loopback
+    COMMAND flock-sim --emulate-lab --vehicles 2 --lab-tello-base-ip 192.168.10.0)
+  set_tests_properties(lab_refuses_non_loopback PROPERTIES LABELS "integration;lab" TIMEOUT 10
+    PASS_REGULAR_EXPRESSION "is not a loopback address")
+  add_test(NAME lab_refuses_leaving_loopback
+    COMMAND flock-sim --emulate-lab --vehicles 5 --lab-tello-base-ip 127.255.255.254)
+  set_tests_properties(lab_refuses_leaving_loopback PROPERTIES LABELS "integration;lab" TIMEOUT 10
+    PASS_REGULAR_EXPRESSION "leaves 127.0.0.0/8")
+endif()
