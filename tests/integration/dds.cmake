@@ -1,13 +1,14 @@
 # DDS integration tests: real processes on loopback DDS, one domain id each; they load the CPU,
-# so they run serially. Each asserts on the files the processes write.
+# so they run serially. Each asserts on the files the processes write. Timeouts leave room for a
+# loaded machine (start-up waits up to 30 s for every vehicle).
 set(FLOCK_DDS_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/dds)
 set(FLOCK_DDS_IT_TESTS
-  swarm_forms:120
-  kill_agent:110
-  leader_restart:110
-  pose_loss:80
-  estop:80
-  bad_samples:80
+  swarm_forms:200
+  kill_agent:180
+  leader_restart:180
+  pose_loss:140
+  estop:140
+  bad_samples:140
   duplicate_id:60
 )
 foreach(entry ${FLOCK_DDS_IT_TESTS})
