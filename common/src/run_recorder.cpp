@@ -196,7 +196,10 @@ std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir
       const auto& m = metrics_[i];
       for (const auto& v : frames_[i]) {
         std::string nb;
-        for (int id : v.neighbour_ids) nb += (nb.empty() ? "" : "|") + std::to_string(id);
+        for (int id : v.neighbour_ids) {
+          if (!nb.empty()) nb += '|';
+          nb += std::to_string(id);
+        }
         const auto& st = v.state;
         std::snprintf(buf, sizeof buf,
                       "%.4f,%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,",
