@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmarks (numbers, not pass/fail): one controller step for the paper's 2-D case and a 3-D
 # case, and the in-process runner's real-time factor, pinned to one core, 5 repetitions,
-# medians reported. Writes runs/bench/controller.json (Google Benchmark JSON).
+# medians reported, then the DDS system benchmark. Writes runs/bench/controller.json (Google
+# Benchmark JSON) and runs/bench/system_bench.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -11,6 +12,5 @@ pin=()
 command -v taskset >/dev/null && pin=(taskset -c "$(( $(nproc) - 1 ))")
 "${pin[@]}" build/bin/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out=runs/bench/controller.json --benchmark_out_format=json
-if [ -x tests/bench/system_bench.sh ]; then
-  tests/bench/system_bench.sh runs/bench
-fi
+# The DDS system benchmark: 7, 20 and 50 vehicles as separate processes, 30 s each.
+/usr/bin/python3 tests/bench/system_bench.py build/bin --out runs/bench/system_bench.json
