@@ -165,6 +165,55 @@ TEST(MrfController, AloneAtRestKeepsStill) {
   EXPECT_EQ(out.velocity_cmd_mps, Vec3::Zero());
 }
 
+// The dead band of the paper's costs (README "Why the experiment's spacing error stays above
+// 5 cm"). Ψ_acc and Ψ_vel grow like cones at u = 0: the smallest input Δu costs
+// (e^(Δu/k_c) − 1) + (e^(Δu·t_p/k_v) − 1) beside a hovering leader (v = v_l = 0, u_last = 0),
+// while it moves the prediction only s = Δu·t_p²/2. A lone follower therefore moves only where
+// |dΨ_a/dd| exceeds about that cost / s. Experiment table (k_a 1.5, k_r 0.27, k_c 7, k_v 1):
+//   t_p = 0.3 s: cost 0.020201 + 0.042894 = 0.063095, s = 0.0063 m → threshold ≈ 10.0 /m;
+//   t_p = 1.0 s: cost 0.020201 + 0.150274 = 0.170475, s = 0.07 m   → threshold ≈ 2.44 /m;
+//   k_v = 8 at t_p = 1.0 s: 0.020201 + 0.017654 = 0.037855           → threshold ≈ 0.54 /m.
+// dΨ_a/dd = (a/k_a)e^(−d/k_a) − (b/k_r)e^(−d/k_r): +1.961 /m at 1.2 m (near its largest pull),
+// −1.99 /m at 0.5 m, −11.79 /m at 0.22 m. The leader sits on +y, the axis of one candidate
+// direction, so the radial candidates are the best ones and decide.
+MrfParams dead_band_params(double horizon_s, double velocity_scale_mps = 1.0) {
+  MrfParams p = paper_experiment_params();
+  p.horizon_s = horizon_s;
+  p.velocity_scale_mps = velocity_scale_mps;
+  return p;
+}
+
+ControlOutput beside_hovering_leader(const MrfParams& p, double distance_m) {
+  VehicleState leader = at(1, Vec3(0, distance_m, 0));
+  leader.role = Role::kLeader;
+  return make(p).step(at(2, Vec3::Zero()), {}, leader, p.period_s);
+}
+
+TEST(MrfDeadBand, ALoneFollowerHoldsStillBesideAHoveringLeaderAtEveryUsualDistance) {
+  // t_p = 0.3 s (the experiment preset): threshold ≈ 10 /m, far above any attraction (≤ 1.97 /m)
+  // and above the repulsion down to ≈ 0.25 m: at 0.5, 0.6381 (d_t), 0.8, 1.2 and 2.5 m it holds.
+  const auto p = dead_band_params(0.3);
+  for (double d : {0.5, 0.6381, 0.8, 1.2, 2.5}) {
+    const auto out = beside_hovering_leader(p, d);
+    EXPECT_EQ(out.chosen_index, 0) << "leader at " << d << " m";
+    EXPECT_EQ(out.velocity_cmd_mps, Vec3::Zero()) << "leader at " << d << " m";
+  }
+}
+
+TEST(MrfDeadBand, OnlyARepulsionAboveTheThresholdMovesIt) {
+  // 0.22 m: |dΨ_a/dd| = 11.79 /m > 10.0 /m, so it backs away (−y).
+  const auto out = beside_hovering_leader(dead_band_params(0.3), 0.22);
+  EXPECT_LT(out.input_mps2.y(), -1e-6);
+}
+
+TEST(MrfDeadBand, ALongerHorizonStillDoesNotPullItInButAWeakerVelocityConeDoes) {
+  // t_p = 1.0 s: threshold 2.44 /m > 1.961 /m at 1.2 m → it holds. With k_v = 8 the threshold
+  // falls to 0.54 /m < 1.961 /m → it moves toward the leader (+y).
+  EXPECT_EQ(beside_hovering_leader(dead_band_params(1.0), 1.2).chosen_index, 0);
+  const auto out = beside_hovering_leader(dead_band_params(1.0, 8.0), 1.2);
+  EXPECT_GT(out.input_mps2.y(), 1e-6);
+}
+
 TEST(MrfParams, ValidationNamesTheField) {
   MrfParams p;
   p.repulsion_range_m = 2.0;  // a·k_r = 16 > b·k_a = 15: Ψ_a has no minimum
