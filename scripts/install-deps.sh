@@ -7,7 +7,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-numpy
   iproute2 procps
 )
 missing=()

@@ -8,12 +8,12 @@ namespace {
 
 class FollowerGuidance final : public Guidance {
  public:
-  FollowerGuidance(std::unique_ptr<core::Controller> c, int k, double radius)
-      : controller_(std::move(c)), k_(k), radius_(radius) {}
+  FollowerGuidance(std::unique_ptr<core::Controller> c, int k, double radius, bool leader_within_k)
+      : controller_(std::move(c)), k_(k), radius_(radius), leader_within_k_(leader_within_k) {}
 
   GuidanceOutput step(const core::VehicleState& self, std::span<const core::VehicleState> others,
                       bool with_leader, double, double dt_s) override {
-    const auto sel = core::select_neighbours(self, others, k_, radius_);
+    const auto sel = core::select_neighbours(self, others, k_, radius_, leader_within_k_);
     std::optional<core::VehicleState> leader;
     if (with_leader && sel.has_leader) leader = sel.leader;
     const auto out = controller_->step(self, sel.followers, leader, dt_s);
@@ -30,12 +30,13 @@ class FollowerGuidance final : public Guidance {
   std::unique_ptr<core::Controller> controller_;
   int k_;
   double radius_;
+  bool leader_within_k_;
 };
 
 class LeaderGuidance final : public Guidance {
  public:
-  LeaderGuidance(std::unique_ptr<core::LeaderPath> path, double gain, double v_max)
-      : path_(std::move(path)), gain_(gain), v_max_(v_max) {}
+  LeaderGuidance(std::unique_ptr<core::LeaderPath> path, double gain, double v_max, double lead_s)
+      : path_(std::move(path)), gain_(gain), v_max_(v_max), lead_s_(lead_s) {}
 
   void on_resume(const core::VehicleState& self, double now_s) override {
     last_s_ = now_s;
@@ -54,18 +55,19 @@ class LeaderGuidance final : public Guidance {
     const auto ref = path_->at(path_time_s_);
     core::Vec3 target = ref.position_m + offset_;
     target.z() = self.position_m.z();
-    core::Vec3 v = ref.velocity_mps + gain_ * (target - self.position_m);
-    v.z() = 0.0;
-    if (v.norm() > v_max_) v *= v_max_ / v.norm();
+    core::Vec3 ref_velocity = ref.velocity_mps;
+    ref_velocity.z() = 0.0;
+    const auto c = core::track_leader_path({target, ref_velocity}, self.position_m, self.velocity_mps, gain_,
+                                           v_max_, lead_s_ > 0.0 ? lead_s_ : dt_s);
     GuidanceOutput g;
-    g.velocity_cmd_mps = v;
-    g.input_mps2 = dt_s > 0 ? core::Vec3((v - self.velocity_mps) / dt_s) : core::Vec3::Zero();
+    g.velocity_cmd_mps = c.velocity_cmd_mps;
+    g.input_mps2 = c.input_mps2;
     return g;
   }
 
  private:
   std::unique_ptr<core::LeaderPath> path_;
-  double gain_, v_max_;
+  double gain_, v_max_, lead_s_;
   bool anchored_ = false;
   core::Vec3 offset_ = core::Vec3::Zero();
   double path_time_s_ = 0.0;
@@ -78,14 +80,16 @@ std::expected<std::unique_ptr<Guidance>, std::string> make_follower_guidance(con
                                                                              const std::string& controller) {
   auto c = experiment::make_controller(preset, controller.empty() ? preset.controller : controller);
   if (!c) return std::unexpected(c.error());
-  return std::make_unique<FollowerGuidance>(std::move(*c), preset.mrf.k_neighbours, preset.mrf.sensing_radius_m);
+  return std::make_unique<FollowerGuidance>(std::move(*c), preset.mrf.k_neighbours, preset.mrf.sensing_radius_m,
+                                            preset.mrf.leader_within_k);
 }
 
 std::expected<std::unique_ptr<Guidance>, std::string> make_leader_guidance(const config::Preset& preset,
                                                                            double gain) {
   auto path = core::make_path(preset.scenario.path);
   if (!path) return std::unexpected("leader path: " + path.error());
-  return std::make_unique<LeaderGuidance>(std::move(*path), gain, preset.mrf.max_speed_mps);
+  return std::make_unique<LeaderGuidance>(std::move(*path), gain, preset.mrf.max_speed_mps,
+                                          preset.mrf.command_lead_s);
 }
 
 }  // namespace flock::agent

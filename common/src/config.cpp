@@ -76,6 +76,14 @@ Setter integer(int& field) {
     return {};
   };
 }
+Setter choice(bool& field, std::string_view when_false, std::string_view when_true) {
+  return [&field, when_false, when_true](const std::string& v) -> std::expected<void, std::string> {
+    if (v == when_false) field = false;
+    else if (v == when_true) field = true;
+    else return std::unexpected("'" + v + "' is not " + std::string(when_false) + " or " + std::string(when_true));
+    return {};
+  };
+}
 Setter text(std::string& field) {
   return [&field](const std::string& v) -> std::expected<void, std::string> {
     field = v;
@@ -159,6 +167,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
       {"preset.controller", text(p.controller)},
       {"mrf.dimension", integer(m.dimension)},
       {"mrf.k_neighbours", integer(m.k_neighbours)},
+      {"mrf.neighbour_rule", choice(m.leader_within_k, "k-plus-leader", "leader-within-k")},
       {"mrf.sensing_radius_m", real(m.sensing_radius_m)},
       {"mrf.attraction_gain", real(m.attraction_gain)},
       {"mrf.repulsion_gain", real(m.repulsion_gain)},

@@ -160,4 +160,14 @@ std::expected<std::vector<Vec3>, std::string> parse_waypoints(std::string_view t
   return out;
 }
 
+LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, const Vec3& velocity_mps,
+                                double gain_per_s, double max_speed_mps, double lead_s) {
+  LeaderCommand c;
+  c.velocity_cmd_mps = ref.velocity_mps + gain_per_s * (ref.position_m - position_m);
+  const double v = c.velocity_cmd_mps.norm();
+  if (v > max_speed_mps) c.velocity_cmd_mps *= max_speed_mps / v;
+  if (lead_s > 0.0) c.input_mps2 = (c.velocity_cmd_mps - velocity_mps) / lead_s;
+  return c;
+}
+
 }  // namespace flock::core

@@ -14,6 +14,8 @@ std::expected<void, ParamError> MrfParams::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (dimension != 2 && dimension != 3) return refuse("dimension", dimension, "must be 2 or 3");
   if (k_neighbours < 0 || k_neighbours > 64) return refuse("k_neighbours", k_neighbours, "must be in 0..64");
+  if (leader_within_k && k_neighbours < 1)
+    return refuse("k_neighbours", k_neighbours, "must be >= 1 when the leader is one of the k neighbours");
   if (!(sensing_radius_m > 0.0)) return refuse("sensing_radius_m", sensing_radius_m, "must be > 0 (inf = unlimited)");
   if (!positive(attraction_gain)) return refuse("attraction_gain", attraction_gain, "must be > 0");
   if (!positive(repulsion_gain)) return refuse("repulsion_gain", repulsion_gain, "must be > 0");

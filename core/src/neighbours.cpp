@@ -5,7 +5,7 @@
 namespace flock::core {
 
 NeighbourSelection select_neighbours(const VehicleState& self, std::span<const VehicleState> others,
-                                     int k, double sensing_radius_m) {
+                                     int k, double sensing_radius_m, bool leader_within_k) {
   NeighbourSelection out;
   std::vector<std::pair<double, const VehicleState*>> by_distance;
   by_distance.reserve(others.size());
@@ -21,6 +21,7 @@ NeighbourSelection select_neighbours(const VehicleState& self, std::span<const V
     const double d = (o.position_m - self.position_m).norm();
     if (d <= sensing_radius_m) by_distance.emplace_back(d, &o);
   }
+  if (leader_within_k && out.has_leader) --k;
   const auto count = std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 0)), by_distance.size());
   std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(count),
                     by_distance.end(), [](const auto& a, const auto& b) {

@@ -80,6 +80,22 @@ TEST(Waypoints, ParsesAndNamesTheBadLine) {
   EXPECT_FALSE(core::parse_waypoints("# nothing\n").has_value());
 }
 
+TEST(LeaderTracking, CommandIsFeedForwardPlusPullCutToVmaxAndInputInvertsTheCommandLaw) {
+  // ref (0.5, 0) m at 0.1 m/s along x, leader at (0.45, 0) moving 0.05 m/s, gain 1 /s:
+  // v* = 0.1 + 1·0.05 = 0.15 m/s (below v_max 0.35); u = (0.15 − 0.05)/lead.
+  const core::PathSample ref{Vec3(0.5, 0, 0), Vec3(0.1, 0, 0)};
+  const auto tello = core::track_leader_path(ref, Vec3(0.45, 0, 0), Vec3(0.05, 0, 0), 1.0, 0.35, 0.35);
+  EXPECT_NEAR(tello.velocity_cmd_mps.x(), 0.15, 1e-12);
+  EXPECT_NEAR(tello.input_mps2.x(), 0.10 / 0.35, 1e-12);  // 0.2857 m/s², the lead of the experiment preset
+  const auto paper = core::track_leader_path(ref, Vec3(0.45, 0, 0), Vec3(0.05, 0, 0), 1.0, 0.35, 0.05);
+  EXPECT_NEAR(paper.input_mps2.x(), 0.10 / 0.05, 1e-12);  // 2 m/s²: lead = Δt, the paper's law
+  // 2 m behind: v* = 0.1 + 2 = 2.1 m/s, cut to 0.35 m/s; u = (0.35 − 0)/0.35 = 1 m/s².
+  const auto far = core::track_leader_path(ref, Vec3(-1.5, 0, 0), Vec3::Zero(), 1.0, 0.35, 0.35);
+  EXPECT_NEAR(far.velocity_cmd_mps.norm(), 0.35, 1e-12);
+  EXPECT_NEAR(far.input_mps2.x(), 1.0, 1e-12);
+  EXPECT_EQ(core::track_leader_path(ref, Vec3::Zero(), Vec3::Zero(), 1.0, 0.35, 0.0).input_mps2, Vec3::Zero());
+}
+
 TEST(VehicleModel, IdealReachesTheCommandInOneStep) {
   auto sut = sim::make_vehicle_model({}, 1).value();
   sut->reset(Vec3::Zero(), Vec3::Zero());
@@ -152,6 +168,19 @@ TEST(Config, ShippedPresetsLoadWithTheirDocumentedValues) {
   ASSERT_TRUE(config::add_override(overrides, "mrf.k_neighbours=2").has_value());
   EXPECT_FALSE(config::add_override(overrides, "k_neighbours").has_value());
   EXPECT_EQ(config::load_preset("paper-tuned", "", overrides).value().mrf.k_neighbours, 2);
+}
+
+TEST(Config, NeighbourRuleIsOneOfTwoNamesAndABadOneIsNamed) {
+  EXPECT_FALSE(config::load_preset("paper-tuned").value().mrf.leader_within_k);  // the spec's rule
+  config::ConfigTable within;
+  ASSERT_TRUE(config::add_override(within, "mrf.neighbour_rule=leader-within-k").has_value());
+  EXPECT_TRUE(config::load_preset("paper-tuned", "", within).value().mrf.leader_within_k);
+  config::ConfigTable bad;
+  ASSERT_TRUE(config::add_override(bad, "mrf.neighbour_rule=nearest").has_value());
+  const auto refused = config::load_preset("paper-tuned", "", bad);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_NE(refused.error().message.find("'nearest'"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("neighbour_rule"), std::string::npos) << refused.error().message;
 }
 
 }  // namespace

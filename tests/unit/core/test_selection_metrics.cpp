@@ -32,6 +32,21 @@ TEST(Neighbours, KNearestFollowersPlusTheLeader) {
   EXPECT_EQ(sut.leader.id, 1);
 }
 
+TEST(Neighbours, LeaderWithinKTakesOneOfTheKPlaces) {
+  // The same flock, the paper's reading: at most k = 3 neighbours, the leader among them, so
+  // only the two nearest followers (5 at 0.5 m, 3 at 1 m) join it. With no leader in sight
+  // the k places all go to followers.
+  const std::vector<VehicleState> all{at(1, 10, 0, Role::kLeader), at(2, 0, 0), at(3, 1, 0),
+                                      at(4, 0, 2), at(5, -0.5, 0), at(6, 3, 0)};
+  const auto sut = select_neighbours(all[1], all, 3, std::numeric_limits<double>::infinity(), true);
+  ASSERT_EQ(sut.followers.size(), 2u);
+  EXPECT_EQ(sut.followers[0].id, 5);
+  EXPECT_EQ(sut.followers[1].id, 3);
+  EXPECT_TRUE(sut.has_leader);
+  const std::vector<VehicleState> no_leader(all.begin() + 1, all.end());
+  EXPECT_EQ(select_neighbours(all[1], no_leader, 3, std::numeric_limits<double>::infinity(), true).followers.size(), 3u);
+}
+
 TEST(Neighbours, TiesGoToTheLowerIdAndRadiusCaps) {
   const std::vector<VehicleState> all{at(2, 0, 0), at(7, 1, 0), at(3, -1, 0), at(4, 0, 5)};
   const auto tie = select_neighbours(all[0], all, 1);

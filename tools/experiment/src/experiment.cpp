@@ -8,6 +8,7 @@
 #include "flock/sim/vehicle_model.hpp"
 
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <random>
 
@@ -89,6 +90,9 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
   const double altitude = preset.scenario.altitude_m;
+  const double leader_lead_s = preset.mrf.command_lead_s > 0.0 ? preset.mrf.command_lead_s : dt;
+  // The in-process leader was never cut to v_max (the path's speed is below it); flock-leader is.
+  const double leader_max_speed_mps = std::numeric_limits<double>::infinity();
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -100,16 +104,19 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     const core::PathSample ref = (*path)->at(t);
     core::Vec3 ref_pos = ref.position_m;
     ref_pos.z() = altitude;
-    core::Vec3 leader_cmd = ref.velocity_mps + kLeaderTrackingGain_per_s * (ref_pos - states[0].position_m);
+    const core::LeaderCommand lc = core::track_leader_path({ref_pos, ref.velocity_mps}, states[0].position_m,
+                                                           states[0].velocity_mps, kLeaderTrackingGain_per_s,
+                                                           leader_max_speed_mps, leader_lead_s);
+    const core::Vec3 leader_cmd = lc.velocity_cmd_mps;
     frame[0].state = states[0];
-    frame[0].state.last_input_mps2 = (leader_cmd - states[0].velocity_mps) / dt;
+    frame[0].state.last_input_mps2 = lc.input_mps2;
     frame[0].mode = "LEADER";
     frame[0].neighbour_ids.clear();
     commands[0] = leader_cmd;
 
     for (int i = 1; i < n; ++i) {
       const auto sel = core::select_neighbours(states[i], states, preset.mrf.k_neighbours,
-                                               preset.mrf.sensing_radius_m);
+                                               preset.mrf.sensing_radius_m, preset.mrf.leader_within_k);
       std::optional<core::VehicleState> leader;
       if (sel.has_leader) leader = sel.leader;
       const auto t0 = std::chrono::steady_clock::now();

@@ -38,6 +38,20 @@ struct PathParams {
 
 std::expected<std::unique_ptr<LeaderPath>, std::string> make_path(const PathParams& p);
 
+/// The leader's tracking law, shared by flock-experiment and flock-leader: feed-forward of the
+/// reference velocity plus a proportional pull to the reference position, cut to v_max.
+struct LeaderCommand {
+  Vec3 velocity_cmd_mps = Vec3::Zero();
+  /// The input the leader reports in its state samples, from which the followers predict it:
+  /// the swarm's command law v* = v + u·lead inverted, u = (v* − v)/lead, where lead is the MRF
+  /// command lead (Δt when that is 0, the paper's law). With a 0.35 s lead, dividing by Δt
+  /// instead reported a lagging leader's one-step jump as up to 2 m/s², which a 1 s horizon
+  /// turned into a predicted lunge of a metre toward the followers ahead of it.
+  Vec3 input_mps2 = Vec3::Zero();
+};
+LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, const Vec3& velocity_mps,
+                                double gain_per_s, double max_speed_mps, double lead_s);
+
 /// Waypoint file: one "x y [z]" per line in metres; '#' starts a comment. Errors name the line.
 std::expected<std::vector<Vec3>, std::string> parse_waypoints(std::string_view text);
 

@@ -13,6 +13,10 @@ namespace flock::core {
 struct MrfParams {
   int dimension = 2;                 ///< 2 (fixed altitude) or 3
   int k_neighbours = 3;              ///< k nearest followers (leader comes on top)
+  /// Neighbour rule. false (default, algorithm.md §2): k nearest followers plus the leader.
+  /// true: the paper's sentence read literally, "the maximum number of neighbouring UAVs is k"
+  /// and "the leader must become a neighbour": the leader plus the k − 1 nearest followers.
+  bool leader_within_k = false;
   double sensing_radius_m = std::numeric_limits<double>::infinity();
   // Attraction–repulsion Ψ_a(d) = -a·exp(-d/k_a) + b·exp(-d/k_r)
   double attraction_gain = 8.0;      ///< a

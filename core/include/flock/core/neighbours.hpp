@@ -1,6 +1,7 @@
 #pragma once
 // Neighbour selection (algorithm.md §2): the k nearest other followers by current distance,
-// optionally capped by a sensing radius, plus the leader, which is always a neighbour.
+// optionally capped by a sensing radius, plus the leader, which is always a neighbour. With
+// leader_within_k the leader takes one of the k places (the paper's "at most k neighbours").
 
 #include "flock/core/types.hpp"
 
@@ -20,6 +21,7 @@ struct NeighbourSelection {
 /// go to the lower id, so the result is deterministic.
 NeighbourSelection select_neighbours(const VehicleState& self, std::span<const VehicleState> others,
                                      int k, double sensing_radius_m =
-                                                std::numeric_limits<double>::infinity());
+                                                std::numeric_limits<double>::infinity(),
+                                     bool leader_within_k = false);
 
 }  // namespace flock::core
