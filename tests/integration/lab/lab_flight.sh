@@ -33,7 +33,9 @@ check "s['order_mean'] >= 0.8" "order >= 0.8 after formation"
 check "s['d_min_m'] >= 0.2" "d_min >= 0.2 m"
 check "s['unsafe_steps'] == 0" "no unsafe step"
 # KNOWN MISS, recorded and not asserted: |d_avg - d_t| <= 5 cm. In-process (flock-experiment, no
-# DDS) this preset already measures 9.5 cm over 10 seeds (README "The experiment preset": the k+1
-# attracting neighbours compress the flock inside d_t), so the lab flight cannot be expected to
-# meet it either. The measured value is printed for the record.
+# DDS) this preset already measures 10.0 cm over 10 seeds, so the lab flight cannot be expected to
+# meet it reliably (5.6-7.1 cm measured). README "Why the experiment's spacing error stays above
+# 5 cm": with k followers plus the leader the potentials settle 11 cm inside d_t, and the paper's
+# cone-shaped input and velocity costs leave a dead band in which spacing is not corrected. The
+# measured value is printed for the record.
 py "'MEASURED (lab flight): formation %.1f s, order %.3f (min %.3f), d_min %.3f m, d_avg %.3f m, |d_avg - d_t| %.1f cm (target <= 5 cm: %s), unsafe %d, pose->command latency p50/p99 %.0f/%.0f us, deadline misses %d, rejected %d' % (s['formation_time_s'], s['order_mean'], s['order_min'], s['d_min_m'], s['d_avg_mean_m'], 100 * s['distance_error_m'], 'met this run, not asserted' if s['distance_error_m'] <= 0.05 else 'MISSED, the known miss, not asserted', s['unsafe_steps'], s['latency_us_p50'], s['latency_us_p99'], s['deadline_misses'], s['samples_rejected'])"
