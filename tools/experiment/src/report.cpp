@@ -131,6 +131,30 @@ std::string comparison_markdown(const std::string& preset, const std::string& sc
   const auto* m = find(all, "mrf");
   const auto* v = find(all, "vasarhelyi");
   o << "## Against the paper's claims\n\n| claim | paper | target | measured | holds |\n|---|---|---|---|---|\n";
+  if (scenario == "paper-flight") {
+    // The flight experiment's figures (paper Section "Experiment", algorithm.md §10 last row).
+    if (m) {
+      Aggregate am = aggregate(*m);
+      const double dt = am.mean["desired_distance_m"];
+      o << "| desired distance | 0.6381 m | analytic within 1e-3 | " << num(dt, "%.4f") << " m | "
+        << (std::abs(dt - 0.6381) < 1e-3 ? "yes" : "no (preset differs)") << " |\n";
+      o << "| order after formation (MRF) | >= 0.8 | >= 0.8 on every seed | worst seed "
+        << num(am.worst_order_mean, "%.4f") << " | " << (am.formed == am.seeds && am.worst_order_mean >= 0.8 ? "yes" : "no")
+        << " |\n";
+      o << "| every seed forms a flock (MRF) | yes | all seeds | " << am.formed << "/" << am.seeds << " | "
+        << (am.formed == am.seeds ? "yes" : "no") << " |\n";
+      o << "| distance keeping (MRF) | error ≈ 3 cm | mean abs(d_avg - d_t) <= 5 cm | "
+        << num(100.0 * am.mean["distance_error_m"], "%.1f") << " cm | "
+        << (am.mean["distance_error_m"] <= 0.05 ? "yes" : "no") << " |\n";
+    }
+    for (const auto& c : all) {
+      Aggregate a = aggregate(c);
+      o << "| no collision (" << c.controller << ") | d_min >= 0.2 m | d_min >= 0.2, 0 unsafe, every seed | "
+        << num(a.worst_d_min_m, "%.3f") << " m, " << a.max_unsafe_steps << " unsafe | "
+        << (a.worst_d_min_m >= 0.2 && a.max_unsafe_steps == 0 ? "yes" : "no") << " |\n";
+    }
+    return o.str();
+  }
   if (m) {
     Aggregate am = aggregate(*m);
     const double dt = am.mean["desired_distance_m"];
