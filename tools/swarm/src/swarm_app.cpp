@@ -104,8 +104,10 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   const std::string status_dir = o.out_dir + "/status/";
   if (!o.attach) {
     ChildSpec sim{"sim", "flock-sim", base};
-    for (auto s : {"--vehicles", std::to_string(o.vehicles).c_str()}) sim.args.emplace_back(s);
-    sim.args.insert(sim.args.end(), {"--seed", std::to_string(o.seed), "--status-file", status_dir + "sim.json"});
+    // One insert of std::strings: a range-for over {"…", to_string(…).c_str()} read the
+    // temporary string after its end of life (ASan: stack-use-after-scope).
+    sim.args.insert(sim.args.end(), {"--vehicles", std::to_string(o.vehicles), "--seed", std::to_string(o.seed),
+                                     "--status-file", status_dir + "sim.json"});
     if (o.pose_rate_hz > 0) sim.args.insert(sim.args.end(), {"--pose-rate-hz", std::to_string(o.pose_rate_hz)});
     for (const auto& f : faults) {
       if (f.action == "drop-pose") sim.args.insert(sim.args.end(), {"--drop-pose", fmt::format("{}@{}", f.id, f.t_s)});
