@@ -8,8 +8,8 @@
 #include "flock/sim/vehicle_model.hpp"
 
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace flock::experiment {
