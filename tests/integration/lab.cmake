@@ -5,7 +5,7 @@
 if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge AND TARGET flock-swarm)
   set(FLOCK_LAB_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/lab)
   set(FLOCK_LAB_IT_TESTS
-    lab_flight:131:120
+    lab_flight:131:180
     lab_natnet_loss:132:90
     lab_tello_restart:133:90
   )

@@ -9,3 +9,9 @@ add_test(NAME paper_claims_tuned
 add_test(NAME paper_literal_stalls
          COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-sim --preset paper-literal --seeds 10 --controllers mrf --out '${out}/literal' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_literal_stall.py' '${out}/literal/comparison.json'")
 set_tests_properties(paper_claims_tuned paper_literal_stalls PROPERTIES LABELS reproduction TIMEOUT 300)
+# The paper's flight figures (issue "Hardware bridges") on the Tello response model, in-process,
+# on every one of 10 seeds; the virtual-lab test lab_flight checks the same figures through DDS
+# and both bridges.
+add_test(NAME paper_flight_figures
+         COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-flight --preset experiment --seeds 10 --controllers mrf --no-timing --out '${out}/flight' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py' '${out}/flight'")
+set_tests_properties(paper_flight_figures PROPERTIES LABELS reproduction TIMEOUT 300)

@@ -5,7 +5,7 @@
 # flock-tello-bridge -> Tello UDP -> sim. flock-swarm --attach records the run and writes the same
 # summary.json as a flock-swarm run. Thresholds: the paper's flight figures from the issue.
 source "$(dirname "$0")/lib.sh" "$@"
-DURATION_S="${DURATION_S:-60}"
+DURATION_S="${DURATION_S:-90}"  # the preset's scenario length; formation took 23-34 s of it in the lab
 D_T=0.6381  # the issue's d_t for the experiment preset
 
 start_lab
@@ -27,15 +27,15 @@ check "all(k in s for k in ('controller', 'preset', 'vehicles', 'formation_time_
 check "s['preset'] == 'experiment' and s['vehicles'] == $VEHICLES" "experiment preset, $VEHICLES vehicles"
 check "abs(s['desired_distance_m'] - $D_T) < 5e-4" "d_t = $D_T m"
 
-# The paper's flight figures (issue): formation, order >= 0.8 after it, d_min >= 0.2 m, no unsafe step.
+# Printed before the thresholds, so a failing run shows its numbers. In-process the preset
+# measures 1.3 cm (worst 1.4) over 20 seeds; README "Why the experiment's spacing error stays
+# above 5 cm" explains the two preset changes that bring it there.
+py "'MEASURED (lab flight): formation %.1f s, order %.3f (min %.3f), d_min %.3f m, d_avg %.3f m, |d_avg - d_t| %.1f cm (target <= 5 cm: %s), unsafe %d, pose->command latency p50/p99 %.0f/%.0f us, deadline misses %d, rejected %d' % (s['formation_time_s'] if s['formation_time_s'] is not None else -1, s['order_mean'], s['order_min'], s['d_min_m'], s['d_avg_mean_m'], 100 * s['distance_error_m'], 'met' if s['distance_error_m'] <= 0.05 else 'MISSED', s['unsafe_steps'], s['latency_us_p50'], s['latency_us_p99'], s['deadline_misses'], s['samples_rejected'])"
+
+# The paper's flight figures (issue): formation, order >= 0.8 after it, d_min >= 0.2 m, no unsafe
+# step, |d_avg - d_t| <= 5 cm.
 check "s['formation_time_s'] is not None" "the flock formed"
 check "s['order_mean'] >= 0.8" "order >= 0.8 after formation"
 check "s['d_min_m'] >= 0.2" "d_min >= 0.2 m"
 check "s['unsafe_steps'] == 0" "no unsafe step"
-# KNOWN MISS, recorded and not asserted: |d_avg - d_t| <= 5 cm. In-process (flock-experiment, no
-# DDS) this preset already measures 10.0 cm over 10 seeds, so the lab flight cannot be expected to
-# meet it reliably (5.6-7.1 cm measured). README "Why the experiment's spacing error stays above
-# 5 cm": with k followers plus the leader the potentials settle 11 cm inside d_t, and the paper's
-# cone-shaped input and velocity costs leave a dead band in which spacing is not corrected. The
-# measured value is printed for the record.
-py "'MEASURED (lab flight): formation %.1f s, order %.3f (min %.3f), d_min %.3f m, d_avg %.3f m, |d_avg - d_t| %.1f cm (target <= 5 cm: %s), unsafe %d, pose->command latency p50/p99 %.0f/%.0f us, deadline misses %d, rejected %d' % (s['formation_time_s'], s['order_mean'], s['order_min'], s['d_min_m'], s['d_avg_mean_m'], 100 * s['distance_error_m'], 'met this run, not asserted' if s['distance_error_m'] <= 0.05 else 'MISSED, the known miss, not asserted', s['unsafe_steps'], s['latency_us_p50'], s['latency_us_p99'], s['deadline_misses'], s['samples_rejected'])"
+check "abs(s['d_avg_mean_m'] - $D_T) <= 0.05 and s['distance_error_m'] <= 0.05" "|d_avg - d_t| <= 5 cm (time-mean of |d_avg(t) - d_t| after formation)"

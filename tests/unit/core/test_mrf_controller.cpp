@@ -214,6 +214,45 @@ TEST(MrfDeadBand, ALongerHorizonStillDoesNotPullItInButAWeakerVelocityConeDoes) 
   EXPECT_GT(out.input_mps2.y(), 1e-6);
 }
 
+// The experiment preset's answer to the band (config/presets/experiment.conf): t_p = 0.6 s and
+// both pair gains ×20 (a 160, b 200; d_t depends on b/a only, so it stays 0.6381 m).
+//   t_p = 0.6 s: cost 0.020201 + 0.087629 = 0.107830, s = 0.0252 m → threshold ≈ 4.279 /m.
+//   Ψ_a''(d_t) = 10.585 /m² for the printed gains, so the band's half-width is
+//   4.279 / 10.585 ≈ 40 cm with them and 4.279 / (20 · 10.585) ≈ 2.0 cm with ×20.
+// dΨ_a/dd for the printed gains: +0.475 /m at d_t + 5 cm, +0.104 /m at d_t + 1 cm, −0.591 /m at
+// d_t − 5 cm; ×20: +9.50, +2.07, −11.82 /m.
+MrfParams stronger_pair_params(double gain_factor) {
+  MrfParams p = dead_band_params(0.6);
+  p.attraction_gain *= gain_factor;
+  p.repulsion_gain *= gain_factor;
+  return p;
+}
+
+TEST(MrfDeadBand, ScalingBothPairGainsKeepsTheDesiredDistance) {
+  // d_t = ln((b/k_r)/(a/k_a)) / (1/k_r − 1/k_a) = 0.63810 m for (8, 10) and for (160, 200).
+  EXPECT_NEAR(stronger_pair_params(1.0).desired_distance_m(), 0.63810, 1e-4);
+  EXPECT_NEAR(stronger_pair_params(20.0).desired_distance_m(), 0.63810, 1e-4);
+}
+
+TEST(MrfDeadBand, WithThePrintedGainsFiveCentimetresOffIsStillInsideTheBand) {
+  // 0.475 and 0.591 /m < 4.279 /m: it holds on both sides of d_t.
+  const auto p = stronger_pair_params(1.0);
+  EXPECT_EQ(beside_hovering_leader(p, 0.6381 + 0.05).chosen_index, 0);
+  EXPECT_EQ(beside_hovering_leader(p, 0.6381 - 0.05).chosen_index, 0);
+}
+
+TEST(MrfDeadBand, TwentyTimesThePairGainsCorrectFiveCentimetresButNotOne) {
+  const auto p = stronger_pair_params(20.0);
+  // d_t + 5 cm: 9.50 /m > 4.279 /m → it closes in (+y).
+  EXPECT_GT(beside_hovering_leader(p, 0.6381 + 0.05).input_mps2.y(), 1e-6);
+  // d_t − 5 cm: 11.82 /m → it backs off (−y).
+  EXPECT_LT(beside_hovering_leader(p, 0.6381 - 0.05).input_mps2.y(), -1e-6);
+  // d_t + 1 cm: 2.07 /m < 4.279 /m → inside the ±2 cm band, it holds.
+  const auto near = beside_hovering_leader(p, 0.6381 + 0.01);
+  EXPECT_EQ(near.chosen_index, 0);
+  EXPECT_EQ(near.velocity_cmd_mps, Vec3::Zero());
+}
+
 TEST(MrfParams, ValidationNamesTheField) {
   MrfParams p;
   p.repulsion_range_m = 2.0;  // a·k_r = 16 > b·k_a = 15: Ψ_a has no minimum
