@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
-# Spacing study: why the experiment preset's |d_avg - d_t| stays above the issue's 5 cm.
+# Spacing study: what moves the experiment preset's |d_avg - d_t| (the issue's target: <= 5 cm).
 # Runs the MRF controller on the paper's flight scenario (5 vehicles, Tello response model) over
-# the same seeds for a few one-value changes of the experiment preset, and prints a Markdown
+# the same seeds for one-value changes of the experiment preset, and prints a Markdown
 # table: seeds formed, the distance error (mean and worst seed), d_avg, d_min, unsafe steps and
-# order. README "Why the experiment's spacing error stays above 5 cm" quotes its output.
+# order. README "How the experiment preset keeps d_t" quotes its output.
 #
 #   bash scripts/spacing_study.sh [--seeds N] [--out DIR] [--bin DIR]
-# Needs a built tree (scripts/build.sh); takes about half a minute on 2 cores.
+# Needs a built tree (scripts/build.sh); takes about a minute on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-SEEDS=10
+SEEDS=20
 OUT=runs/spacing-study
 BIN=build/bin
 while [[ $# -gt 0 ]]; do
@@ -26,15 +26,16 @@ done
 
 # label|--set overrides (space-separated section.key=value)
 VARIANTS=(
-  "experiment preset as shipped (t_p 0.3 s)|"
-  "t_p 0.2 s|mrf.horizon_s=0.2"
-  "t_p 0.6 s|mrf.horizon_s=0.6"
+  "experiment preset as shipped|"
+  "the printed pair gains (a 8, b 10)|mrf.attraction_gain=8 mrf.repulsion_gain=10"
+  "pair gains x10 (80, 100)|mrf.attraction_gain=80 mrf.repulsion_gain=100"
+  "pair gains x30 (240, 300)|mrf.attraction_gain=240 mrf.repulsion_gain=300"
+  "the spec's neighbour rule (k followers + leader)|mrf.neighbour_rule=k-plus-leader"
+  "t_p 0.3 s|mrf.horizon_s=0.3"
   "t_p 1.0 s|mrf.horizon_s=1.0"
-  "k_v 2 m/s (the simulation column)|mrf.velocity_scale_mps=2"
-  "t_p 1.0 s, k_v 8 m/s|mrf.horizon_s=1.0 mrf.velocity_scale_mps=8"
-  "leader within k (paper's wording)|mrf.neighbour_rule=leader-within-k"
-  "leader within k, t_p 0.2 s|mrf.neighbour_rule=leader-within-k mrf.horizon_s=0.2"
-  "no response delay (lag only)|vehicle.delay_s=0"
+  "the previous preset (printed gains, k + leader, t_p 0.3 s)|mrf.attraction_gain=8 mrf.repulsion_gain=10 mrf.neighbour_rule=k-plus-leader mrf.horizon_s=0.3"
+  "Tello model, slow corner (lag 0.4 s, delay 0.4 s)|vehicle.time_constant_s=0.4 vehicle.delay_s=0.4"
+  "Tello model, fast corner (lag 0.3 s, delay 0.2 s)|vehicle.time_constant_s=0.3 vehicle.delay_s=0.2"
   "ideal vehicle (no lag, no delay)|vehicle.kind=ideal"
 )
 
@@ -56,15 +57,16 @@ done
 /usr/bin/python3 - "$OUT" "$i" <<'PY' | tee "$OUT/table.md"
 import glob, json, os, statistics, sys
 out, n = sys.argv[1], int(sys.argv[2])
-print("| variant | formed | abs(d_avg - d_t) mean / worst (cm) | d_avg (m) | d_min (m) | unsafe steps | order |")
-print("|---|---|---|---|---|---|---|")
+print("| variant | formed | abs(d_avg - d_t) mean / worst (cm) | d_avg (m) | d_min (m) | unsafe steps (all seeds) | order | effort (m/s²) |")
+print("|---|---|---|---|---|---|---|---|")
 for i in range(n):
     d = os.path.join(out, "v%d" % i)
     label = open(os.path.join(d, "label.txt")).read().strip()
     runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(d, "mrf-seed*", "summary.json")))]
     err = [100 * r["distance_error_m"] for r in runs]
-    print("| %s | %d/%d | %.1f / %.1f | %.3f | %.3f | %d | %.3f |" % (
+    print("| %s | %d/%d | %.1f / %.1f | %.3f | %.3f | %d | %.3f | %.3f |" % (
         label, sum(r["formation_time_s"] is not None for r in runs), len(runs), statistics.mean(err), max(err),
         statistics.mean(r["d_avg_mean_m"] for r in runs), min(r["d_min_m"] for r in runs),
-        sum(r["unsafe_steps"] for r in runs), statistics.mean(r["order_mean"] for r in runs)))
+        sum(r["unsafe_steps"] for r in runs), statistics.mean(r["order_mean"] for r in runs),
+        statistics.mean(r["effort_mean_mps2"] for r in runs)))
 PY

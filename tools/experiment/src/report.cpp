@@ -126,7 +126,11 @@ std::string comparison_markdown(const std::string& preset, const std::string& sc
   row("path length (m)", [](Aggregate& a) { return num(a.mean["path_length_mean_m"], "%.2f"); });
   row("step time median (µs)", [](Aggregate& a) { return num(a.mean["step_time_us_median"], "%.1f"); });
   const double ratio = effort_ratio(all);
-  o << "\neffort ratio Vásárhelyi / MRF: **" << num(ratio, "%.2f") << "**\n\n";
+  if (std::isfinite(ratio)) {
+    o << "\neffort ratio Vásárhelyi / MRF: **" << num(ratio, "%.2f") << "**\n\n";
+  } else {
+    o << "\neffort ratio Vásárhelyi / MRF: n/a (needs both controllers in the run)\n\n";
+  }
 
   const auto* m = find(all, "mrf");
   const auto* v = find(all, "vasarhelyi");
