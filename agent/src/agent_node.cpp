@@ -57,11 +57,13 @@ std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOpti
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MocapPose> pose_cb;
-  pose_cb.on_sample = [this](const msg::MocapPose& p, const auto&) { on_pose(p); };
-  pose_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("pose", s.total_count_change); };
-  if (auto r = participant_->make_reader<msg::MocapPose>(
-          pose_cb, dds::with_deadline_and_filter(deadline_s, "id = " + std::to_string(options_.id)));
-      !r) {
+  pose_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info); };
+  pose_cb.on_deadline_missed = [this](const auto& s) { on_pose_deadline_missed(s); };
+  // No DDS content filter ("id = N") on purpose: Fast DDS 2.9's SQL filter crashed the pose writers
+  // (flock-mocap-bridge under ASan in DDSFilterExpression::evaluate; flock-sim once in release
+  // while a filtered reader's participant was being removed; cf. eProsima/Fast-DDS#4878). The pose
+  // of another id is dropped in on_pose instead.
+  if (auto r = participant_->make_reader<msg::MocapPose>(pose_cb, dds::with_deadline(deadline_s)); !r) {
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
@@ -98,8 +100,20 @@ void AgentNode::on_deadline_missed(const char* topic, std::uint32_t count) {
   }
 }
 
-void AgentNode::on_pose(const msg::MocapPose& p) {
-  if (p.id() != static_cast<std::uint32_t>(options_.id)) return;  // content filter not applied
+void AgentNode::on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) {
+  {
+    std::lock_guard lock(mutex_);
+    if (own_pose_instance_ && s.last_instance_handle != *own_pose_instance_) return;  // another id's pose
+  }
+  on_deadline_missed("pose", s.total_count_change);
+}
+
+void AgentNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
+  if (p.id() != static_cast<std::uint32_t>(options_.id)) return;  // another vehicle's pose
+  {
+    std::lock_guard lock(mutex_);
+    own_pose_instance_ = info.instance_handle;
+  }
   if (auto bad = dds::validate(p, limits_)) {
     rejects_.reject("pose", p.id(), *bad);
     return;

@@ -1,7 +1,7 @@
 #pragma once
 // The DDS node around one vehicle's guidance, shared by flock-agent (a follower: core's
 // controller on k-NN + leader) and flock-leader (its reference path). It keeps the latest own pose
-// (pose topic, filtered to its id), the latest state of every other vehicle (state topic) and the
+// (pose topic; other ids' poses are dropped), the latest state of every other vehicle (state topic) and the
 // mission commands. It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
 // 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
 // failsafe.neighbour_timeout_s (and alive by liveliness), guidance, then it publishes its UavState
@@ -63,7 +63,8 @@ class AgentNode {
   AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
-  void on_pose(const msg::MocapPose& p);
+  void on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info);
+  void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
   void on_state_liveliness(const eprosima::fastdds::dds::LivelinessChangedStatus& s);
   void on_mission(const msg::MissionCommand& m);
@@ -112,6 +113,9 @@ class AgentNode {
   bool guided_ = false;  ///< last step flew under guidance (for on_resume)
   // counters
   std::uint64_t deadline_misses_ = 0;
+  /// The pose topic's instance of this vehicle's id, once a pose of it arrived: pose deadline
+  /// misses of other ids' instances are not this vehicle's.
+  std::optional<eprosima::fastrtps::rtps::InstanceHandle_t> own_pose_instance_;
   std::uint64_t steps_ = 0;
   std::vector<double> rx_delay_us_, wake_delay_us_, step_us_;  ///< pose transport, wake-up, step; for the status
   double estop_latency_ms_ = -1.0;

@@ -51,6 +51,8 @@ struct EndpointOptions {
   std::optional<double> deadline_s;
   /// Reader only: SQL content filter on the topic (e.g. "id = 3"), applied writer-side where the
   /// transport allows. A filter Fast DDS refuses falls back to the plain topic with a warning.
+  /// The nodes do not use it: Fast DDS 2.9's writer-side filtering crashed pose writers (see
+  /// agent_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it.
   std::optional<std::string> content_filter;
 };
 
