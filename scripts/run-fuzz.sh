@@ -2,13 +2,13 @@
 # Build the libFuzzer targets (preset `fuzz`, clang) and run each for SECONDS (default 20).
 # Fails on the first crash, leak or sanitizer report. Working corpora go to build-fuzz/corpus/,
 # crash reproducers to build-fuzz/artifacts/. Seeds: tests/fuzz/corpus/<target>/, the real NatNet
-# packets ($FLOCK_TESTDATA_DIR or ../shared/testdata/natnet) and config/presets/*.conf.
+# packets ($FLOCK_TESTDATA_DIR or tests/data/natnet) and config/presets/*.conf.
 set -euo pipefail
 
 seconds="${1:-20}"
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${repo}/build-fuzz"
-natnet_seeds="${FLOCK_TESTDATA_DIR:-${repo}/../shared/testdata/natnet}"
+natnet_seeds="${FLOCK_TESTDATA_DIR:-${repo}/tests/data/natnet}"
 jobs="${FUZZ_BUILD_JOBS:-2}"
 
 cmake --preset fuzz -S "${repo}" >/dev/null

@@ -1,7 +1,7 @@
 # libFuzzer targets, built only with FLOCK_BUILD_FUZZ=ON (preset `fuzz`, clang, no DDS).
 # One target per parser of outside bytes: NatNet datagrams, Tello state strings, config text.
 # Run them with scripts/run-fuzz.sh SECONDS. Seeds: corpus/<target>/ here, plus the real NatNet
-# packets in ../shared/testdata/natnet and the shipped presets in config/presets (read at run time).
+# packets in tests/data/natnet and the shipped presets in config/presets (read at run time).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FLOCK_BUILD_FUZZ needs clang (libFuzzer); configure with the `fuzz` preset")
 endif()

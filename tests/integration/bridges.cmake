@@ -1,8 +1,7 @@
 # Bridges area: both bridge executables on loopback DDS with a fake Motive and a fake Tello.
 # Included from tests/integration/CMakeLists.txt (DDS builds only).
 if(TARGET flock-mocap-bridge AND TARGET flock-tello-bridge)
-  set(FLOCK_NATNET_TESTDATA_DIR "${CMAKE_CURRENT_LIST_DIR}/../../../shared/testdata/natnet"
-      CACHE PATH "Directory holding the real NatNet packets (mocapframe_packet_v3.bin, traffic.pcapng)")
+  set(FLOCK_NATNET_TESTDATA_DIR "${PROJECT_SOURCE_DIR}/tests/data/natnet")
   add_executable(flock_test_bridges_dds ${CMAKE_CURRENT_LIST_DIR}/bridges/bridges_dds_test.cpp)
   target_link_libraries(flock_test_bridges_dds PRIVATE flock::dds flock::udp GTest::gtest_main)
   target_compile_definitions(flock_test_bridges_dds PRIVATE

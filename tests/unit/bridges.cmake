@@ -1,8 +1,7 @@
 # Bridges area (mocap_bridge, tello_bridge). Included from tests/unit/CMakeLists.txt.
-# Real NatNet captures live beside the repository in ../shared/testdata/natnet; the tests read
-# them from FLOCK_NATNET_TESTDATA_DIR (configure time) or $FLOCK_TESTDATA_DIR (run time).
-set(FLOCK_NATNET_TESTDATA_DIR "${CMAKE_CURRENT_LIST_DIR}/../../../shared/testdata/natnet"
-    CACHE PATH "Directory holding the real NatNet packets (mocapframe_packet_v3.bin, traffic.pcapng)")
+# Real NatNet captures live in tests/data/natnet (BSD-3, see its LICENSE and PROVENANCE.md); the
+# tests read them from FLOCK_NATNET_TESTDATA_DIR (configure time) or $FLOCK_TESTDATA_DIR (run time).
+set(FLOCK_NATNET_TESTDATA_DIR "${PROJECT_SOURCE_DIR}/tests/data/natnet")
 set(_bridges_dir ${CMAKE_CURRENT_LIST_DIR}/bridges)
 
 add_executable(flock_test_natnet
