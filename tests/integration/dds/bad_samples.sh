@@ -2,13 +2,13 @@
 # Injected bad samples (NaN, out of range, bad id, duplicate id) are rejected, counted and logged
 # once, and the flight goes on unharmed.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 22 --out "$WORK/run" --domain 106 \
+"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 22 --out "$WORK/run" --domain $((106 + DOMAIN_SHIFT)) \
   --swarm it-bad --no-plot --log-level info > "$WORK/swarm.out" 2>&1 &
 PIDS+=($!)
 SWARM=$!
 for _ in $(seq 100); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
 sleep 6
-C=("$BIN/flock-ctl" inject --domain 106 --swarm it-bad --count 5 --rate-hz 20)
+C=("$BIN/flock-ctl" inject --domain $((106 + DOMAIN_SHIFT)) --swarm it-bad --count 5 --rate-hz 20)
 "${C[@]}" --topic pose --kind nan --id 3
 "${C[@]}" --topic pose --kind range --id 2
 "${C[@]}" --topic state --kind nan --id 4

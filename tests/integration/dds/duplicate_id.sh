@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A second agent started with an id already in use refuses to run, with a clear message.
 source "$(dirname "$0")/lib.sh"
-D=(--domain 107 --swarm it-dup)
+D=(--domain $((107 + DOMAIN_SHIFT)) --swarm it-dup)
 "$BIN/flock-sim" --vehicles 3 "${D[@]}" > "$WORK/sim.log" 2>&1 & PIDS+=($!)
 "$BIN/flock-agent" --id 2 "${D[@]}" > "$WORK/first.log" 2>&1 & PIDS+=($!)
 FIRST=$!

@@ -2,13 +2,13 @@
 # An EMERGENCY_STOP from flock-ctl reaches every vehicle within 100 ms: every agent and the leader
 # go to EMERGENCY, the sim switches every motor off.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 22 --out "$WORK/run" --domain 105 \
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 22 --out "$WORK/run" --domain $((105 + DOMAIN_SHIFT)) \
   --swarm it-estop --no-plot --log-level info > "$WORK/swarm.out" 2>&1 &
 PIDS+=($!)
 SWARM=$!
 for _ in $(seq 100); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
 sleep 10
-"$BIN/flock-ctl" estop --domain 105 --swarm it-estop --expect-readers 8 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
+"$BIN/flock-ctl" estop --domain $((105 + DOMAIN_SHIFT)) --swarm it-estop --expect-readers 8 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
   || fail "flock-ctl estop failed: $(cat "$WORK/ctl.out")"
 wait "$SWARM" || fail "flock-swarm exited $?"
 cat "$WORK/ctl.out"

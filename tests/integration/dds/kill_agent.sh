@@ -2,7 +2,7 @@
 # Killing one agent mid-run (SIGKILL) leaves the others flocking and safe: they drop it from their
 # neighbours, stay in FLOCKING, and the flock keeps d_min >= 0.24 m with no unsafe step.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 45 --out "$WORK/run" --domain 102 \
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 45 --out "$WORK/run" --domain $((102 + DOMAIN_SHIFT)) \
   --swarm it-kill --no-plot --log-level info --fault 28:kill:4 > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
 check 'any(c["name"] == "agent-4" and c["last_exit"] == "signal 9" for c in sup["children"])' "agent 4 was killed"
 check 'sup["unexpected_exits"] == 0' "no other process died"

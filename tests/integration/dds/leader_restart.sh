@@ -2,7 +2,7 @@
 # Killing the leader makes the followers hold (within the leader timeout); restarting it resumes
 # the flight (followers back in FLOCKING), and nobody collides meanwhile.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 40 --out "$WORK/run" --domain 103 \
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 40 --out "$WORK/run" --domain $((103 + DOMAIN_SHIFT)) \
   --swarm it-leader --no-plot --log-level info --fault 15:kill:1 --fault 18:restart:1 > "$WORK/swarm.out" 2>&1 \
   || fail "flock-swarm exited $?"
 check 'any(c["name"] == "leader" and c["starts"] == 2 for c in sup["children"])' "leader killed and restarted"

@@ -5,6 +5,9 @@ set -euo pipefail
 BIN="${1:?usage: $0 BIN_DIR WORK_DIR}"
 WORK="${2:?usage: $0 BIN_DIR WORK_DIR}"
 SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
+# Each test has its own domain (101..); FLOCK_TEST_DOMAIN_SHIFT moves them all, so that two
+# checkouts can run the suite side by side on one machine without hearing each other.
+DOMAIN_SHIFT="${FLOCK_TEST_DOMAIN_SHIFT:-0}"
 rm -rf "$WORK"
 mkdir -p "$WORK"
 PIDS=()

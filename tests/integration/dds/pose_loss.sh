@@ -2,7 +2,7 @@
 # Stopping one vehicle's pose stream makes it hover (HOLD, pose-lost) within pose_timeout_s and
 # land land_after_s later (architecture.md, Failsafes); the sim sees it land; the others fly on.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 25 --out "$WORK/run" --domain 104 \
+"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 25 --out "$WORK/run" --domain $((104 + DOMAIN_SHIFT)) \
   --swarm it-pose --no-plot --log-level info --fault 12:drop-pose:3 > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
 DT=0.05  # control period of paper-tuned; one step of granularity is allowed on each timing
 check "'FLOCKING -> HOLD (pose-lost)' in events('agent-3')" "agent 3 hovered"

@@ -2,7 +2,7 @@
 # A 7-vehicle swarm (sim, leader, 6 agents as separate processes) forms and follows the S path:
 # order >= 0.95 after formation, d_min >= 0.24 m (the paper's bound), no unsafe step.
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 50 --out "$WORK/run" --domain 101 \
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 50 --out "$WORK/run" --domain $((101 + DOMAIN_SHIFT)) \
   --swarm it-forms --no-plot --log-level warn > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
 check 's["formation_time_s"] is not None' "the flock forms"
 check 's["order_mean"] >= 0.95' "order after formation >= 0.95"

@@ -9,6 +9,8 @@ set -euo pipefail
 BIN="${1:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
 WORK="${2:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
 DOMAIN="${3:?usage: $0 BIN_DIR WORK_DIR DOMAIN}"
+# FLOCK_TEST_DOMAIN_SHIFT moves every test domain (and so its ports), for side-by-side checkouts.
+DOMAIN=$((DOMAIN + ${FLOCK_TEST_DOMAIN_SHIFT:-0}))
 SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 PRESET="${PRESET:-experiment}"
 VEHICLES="${VEHICLES:-5}"
