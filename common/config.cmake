@@ -1,7 +1,14 @@
+# flock::parse — the one strict parser of user-typed numbers (standard library only).
+add_library(flock_parse STATIC src/number_parse.cpp)
+add_library(flock::parse ALIAS flock_parse)
+target_include_directories(flock_parse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(flock_parse PUBLIC cxx_std_23)
+set_target_properties(flock_parse PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(flock_config STATIC src/config.cpp)
 add_library(flock::config ALIAS flock_config)
 target_include_directories(flock_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(flock_config PUBLIC flock::core flock::sim_models)
+target_link_libraries(flock_config PUBLIC flock::core flock::sim_models flock::parse)
 target_compile_definitions(flock_config PRIVATE
   FLOCK_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/config/presets")
 set_target_properties(flock_config PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -11,6 +11,7 @@ add_library(flock_natnet STATIC
 add_library(flock::natnet ALIAS flock_natnet)
 target_include_directories(flock_natnet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(flock_natnet PUBLIC cxx_std_23)
+target_link_libraries(flock_natnet PRIVATE flock::parse)
 set_target_properties(flock_natnet PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # flock::udp — POSIX IPv4 UDP sockets shared by both bridges (kept out of the fuzz build).

@@ -10,6 +10,7 @@ add_library(flock_tello STATIC
 add_library(flock::tello ALIAS flock_tello)
 target_include_directories(flock_tello PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(flock_tello PUBLIC cxx_std_23)
+target_link_libraries(flock_tello PRIVATE flock::parse)
 set_target_properties(flock_tello PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # flock::tello_udp — the UDP driver for one or several Tellos, and the emulated Tello endpoint of

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.add_option("--controller", options.controller, "mrf or vasarhelyi (default: the preset's)");
   app.add_flag("--autostart", options.autostart, "Start flocking without waiting for a START mission");
   app.add_option("--id-check-s", options.id_check_s, "Listen this long for a duplicate id before starting")
-      ->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(0.0, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   CLI11_PARSE(app, argc, argv);
 

@@ -1,5 +1,7 @@
 #include "flock/common/config.hpp"
 
+#include "flock/common/number_parse.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -34,20 +37,12 @@ std::unexpected<ConfigError> fail(std::string_view origin, int line, const std::
   return std::unexpected(ConfigError{m.str()});
 }
 
-std::expected<double, std::string> to_double(const std::string& v) {
-  if (v == "inf" || v == "+inf") return std::numeric_limits<double>::infinity();
-  double out = 0;
-  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
-  if (ec != std::errc{} || ptr != v.data() + v.size() || !std::isfinite(out))
-    return std::unexpected("'" + v + "' is not a finite number");
-  return out;
-}
+std::expected<double, std::string> to_double(const std::string& v) { return parse::finite_double(v, ""); }
 
 std::expected<int, std::string> to_int(const std::string& v) {
-  int out = 0;
-  auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
-  if (ec != std::errc{} || ptr != v.data() + v.size()) return std::unexpected("'" + v + "' is not an integer");
-  return out;
+  auto i = parse::integer_in(v, "", std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+  if (!i) return std::unexpected(i.error());
+  return static_cast<int>(*i);
 }
 
 using Setter = std::function<std::expected<void, std::string>(const std::string&)>;
@@ -94,9 +89,13 @@ Setter text(std::string& field) {
 std::expected<std::string, std::string> slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::unexpected("cannot read '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string out(kMaxFileBytes + 1, '\0');
+  in.read(out.data(), static_cast<std::streamsize>(out.size()));
+  if (in.bad()) return std::unexpected("cannot read '" + path + "'");
+  out.resize(static_cast<std::size_t>(in.gcount()));
+  if (out.size() > kMaxFileBytes)
+    return std::unexpected("'" + path + "' is larger than " + std::to_string(kMaxFileBytes) + " bytes");
+  return out;
 }
 
 }  // namespace
@@ -266,6 +265,9 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
     return fail(origin, line_of("scenario.vehicles"), "scenario.vehicles = " + std::to_string(sc.vehicles) + " must be in 1..500");
   if (!(sc.duration_s > 0)) return fail(origin, line_of("scenario.duration_s"), "scenario.duration_s must be > 0");
   if (!(sc.init_box_m >= 0)) return fail(origin, line_of("scenario.init_box_m"), "scenario.init_box_m must be >= 0");
+  if (!(sc.altitude_m >= kMinAltitudeM && sc.altitude_m <= kMaxAltitudeM))
+    return fail(origin, line_of("scenario.altitude_m"), "scenario.altitude_m = " + std::to_string(sc.altitude_m) +
+                                                            " must be in 0.2..10 m");
   if (!(sc.init_min_spacing_m >= 0)) return fail(origin, line_of("scenario.init_min_spacing_m"), "scenario.init_min_spacing_m must be >= 0");
   for (const auto& [key, val] : {std::pair{"failsafe.pose_timeout_s", fs.pose_timeout_s},
                                  {"failsafe.land_after_s", fs.land_after_s},

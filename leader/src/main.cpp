@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.add_option("--id", options.id, "Vehicle id of the leader")->capture_default_str()->check(CLI::Range(1, 254));
   app.add_flag("--autostart", options.autostart, "Start the path without waiting for a START mission");
   app.add_option("--id-check-s", options.id_check_s, "Listen this long for a duplicate id before starting")
-      ->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(0.0, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   CLI11_PARSE(app, argc, argv);
 

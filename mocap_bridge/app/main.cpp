@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--up-axis", up_axis, "Motive's up axis: y (default) or z")->capture_default_str();
   app.add_option("--natnet-version", version, "Parse frames as this version (e.g. 4.1) instead of SERVERINFO's");
   app.add_option("--mocap-rate-hz", options.mocap_rate_hz, "Motive frame rate; pose deadline = 3 periods")
-      ->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(1.0, 1000.0));
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& b : bodies) {

@@ -1,21 +1,11 @@
 #include "flock/natnet/body_map.hpp"
 
-#include <charconv>
+#include "flock/common/number_parse.hpp"
+
 #include <cmath>
+#include <cstdint>
 
 namespace flock::natnet {
-namespace {
-
-std::optional<long long> parse_int(std::string_view text) {
-  long long value = 0;
-  const auto* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, value);
-  if (result.ec != std::errc{} || result.ptr != end || text.empty()) return std::nullopt;
-  return value;
-}
-
-}  // namespace
-
 std::expected<BodyMapping, std::string> parse_body_mapping(std::string_view text) {
   const auto colon = text.find(':');
   const auto bad = [&](std::string_view why) {
@@ -23,10 +13,10 @@ std::expected<BodyMapping, std::string> parse_body_mapping(std::string_view text
                            " (expected RIGID_BODY_ID:VEHICLE_ID, e.g. 2:3)");
   };
   if (colon == std::string_view::npos) return bad("no ':'");
-  const auto body = parse_int(text.substr(0, colon));
-  const auto vehicle = parse_int(text.substr(colon + 1));
-  if (!body || *body < INT32_MIN || *body > INT32_MAX) return bad("rigid body id is not an int32");
-  if (!vehicle || *vehicle < 1 || *vehicle > 65535) return bad("vehicle id must be 1..65535");
+  const auto body = parse::integer_in(text.substr(0, colon), "rigid body id", INT32_MIN, INT32_MAX);
+  if (!body) return bad(body.error());
+  const auto vehicle = parse::vehicle_id(text.substr(colon + 1), "vehicle id");
+  if (!vehicle) return bad(vehicle.error());
   return BodyMapping{static_cast<std::int32_t>(*body), static_cast<int>(*vehicle)};
 }
 

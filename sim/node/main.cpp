@@ -15,24 +15,21 @@ int main(int argc, char** argv) {
   flock::dds::add_common_options(app, common);
   app.add_option("--vehicles", options.vehicles, "Number of vehicles, leader included (id 1)")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the start positions and model noise")->capture_default_str();
-  app.add_option("--pose-rate-hz", options.pose_rate_hz, "Pose rate (0: one per control period)");
+  app.add_option("--pose-rate-hz", options.pose_rate_hz, "Pose rate (0: one per control period)")
+      ->check(flock::dds::finite_in(0.0, 1000.0));
   app.add_option("--drop-pose", drops, "Fault injection ID@T: stop ID's poses T s after START");
   app.add_option("--land-after-no-command-s", options.land_after_no_command_s,
-                 "A vehicle whose commands stopped this long lands")->capture_default_str();
+                 "A vehicle whose commands stopped this long lands")
+      ->capture_default_str()->check(flock::dds::finite_in(0.1, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   flock::simnode::LabOptions lab;
   flock::simnode::add_lab_options(app, lab);
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& d : drops) {
-    const auto at = d.find('@');
-    try {
-      if (at == std::string::npos) throw std::invalid_argument(d);
-      options.drop_pose_after_start_s[std::stoi(d.substr(0, at))] = std::stod(d.substr(at + 1));
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "--drop-pose expects ID@SECONDS, got '%s'\n", d.c_str());
-      return 2;
-    }
+    auto drop = flock::simnode::parse_drop_pose(d);
+    if (!drop) return std::fprintf(stderr, "%s\n", drop.error().c_str()), 2;
+    options.drop_pose_after_start_s[drop->first] = drop->second;
   }
   auto dds = flock::dds::apply_common_options(common, "flock-sim");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;

@@ -2,6 +2,7 @@
 
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
+#include "flock/common/number_parse.hpp"
 
 #include <flock/experiment/experiment.hpp>
 
@@ -12,6 +13,16 @@ namespace flock::simnode {
 
 using dds::mono_now_s;
 using dds::wall_now_ns;
+
+std::expected<std::pair<int, double>, std::string> parse_drop_pose(const std::string& text) {
+  const auto at = text.find('@');
+  if (at == std::string::npos) return std::unexpected("--drop-pose '" + text + "': expected ID@SECONDS");
+  auto id = parse::vehicle_id(std::string_view(text).substr(0, at), "ID");
+  if (!id) return std::unexpected("--drop-pose '" + text + "': " + id.error());
+  auto t_s = parse::double_in(std::string_view(text).substr(at + 1), "SECONDS", 0.0, 1e6);
+  if (!t_s) return std::unexpected("--drop-pose '" + text + "': " + t_s.error());
+  return std::pair{*id, *t_s};
+}
 
 SimNode::SimNode(const config::Preset& preset, SimOptions options)
     : preset_(preset),

@@ -20,6 +20,7 @@
 #include <expected>
 #include <map>
 #include <memory>
+#include <utility>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -37,6 +38,9 @@ struct SimOptions {
   double physics_period_s = 0.005;   ///< model integration period (commands take effect within it)
   double land_after_no_command_s = 5.0;  ///< commands stopped this long: land (a bridge does the same)
 };
+
+/// Parses a --drop-pose ID@SECONDS fault: a vehicle id (1..254) and a time after START (0..1e6 s).
+std::expected<std::pair<int, double>, std::string> parse_drop_pose(const std::string& text);
 
 class SimNode {
  public:

@@ -21,14 +21,18 @@ int main(int argc, char** argv) {
   app.add_option("--local-ip", d.local_ip, "Local address for both sockets")->capture_default_str();
   app.add_option("--speed-cm-s", link.speed_cm_s, "Speed scale sent with `speed` (rc 100 = this)")
       ->capture_default_str()->check(CLI::Range(10, 100));
-  app.add_option("--yaw-full-scale-deg-s", d.yaw_full_scale_deg_s, "Yaw rate at rc d = 100")->capture_default_str();
-  app.add_option("--hover-after-s", link.hover_after_s, "No velocity command this long: rc 0 0 0 0 (default: preset)");
-  app.add_option("--land-after-s", link.land_after_s, "No velocity command this long: land")->capture_default_str();
+  app.add_option("--yaw-full-scale-deg-s", d.yaw_full_scale_deg_s, "Yaw rate at rc d = 100")
+      ->capture_default_str()->check(flock::dds::finite_in(1.0, 1000.0));
+  app.add_option("--hover-after-s", link.hover_after_s, "No velocity command this long: rc 0 0 0 0 (default: preset)")
+      ->check(flock::dds::finite_in(0.01, 60.0));
+  app.add_option("--land-after-s", link.land_after_s, "No velocity command this long: land")
+      ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
   app.add_option("--rc-resend-s", link.rc_resend_period_s, "Re-send the current rc this often (< 15 s)")
-      ->capture_default_str()->check(CLI::Range(0.02, 10.0));
-  app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(0.02, 10.0));
+  app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")
+      ->capture_default_str()->check(flock::dds::finite_in(0.01, 10.0));
   app.add_option("--mission-max-age-s", options.mission_max_age_s, "Ignore missions stamped longer ago")
-      ->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(0.01, 600.0));
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& text : drones) {
@@ -41,6 +45,9 @@ int main(int argc, char** argv) {
   auto preset = flock::config::load_preset(common.preset);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
   if (app.count("--hover-after-s") == 0) link.hover_after_s = preset->failsafe.command_timeout_s;
+  if (!(link.land_after_s > link.hover_after_s))
+    return std::fprintf(stderr, "--land-after-s %g must be greater than --hover-after-s %g\n", link.land_after_s,
+                        link.hover_after_s), 2;
   auto node = flock::tellonode::TelloBridgeNode::create(*dds, *preset, std::move(options));
   if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), 1;
   flock::dds::StopSignal stop;

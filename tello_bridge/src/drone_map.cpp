@@ -1,26 +1,19 @@
 #include "flock/tello/drone_map.hpp"
 
+#include "flock/common/number_parse.hpp"
+
 #include <array>
-#include <charconv>
 
 namespace flock::tello {
 namespace {
-
-std::optional<long> parse_long(std::string_view s) {
-  long v = 0;
-  const char* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, v);
-  if (s.empty() || r.ec != std::errc{} || r.ptr != end) return std::nullopt;
-  return v;
-}
 
 bool is_dotted_quad(std::string_view s) {
   int parts = 0;
   while (true) {
     const auto dot = s.find('.');
     const auto part = s.substr(0, dot);
-    const auto v = parse_long(part);
-    if (!v || *v < 0 || *v > 255 || part.size() > 3) return false;
+    const auto v = parse::integer_in(part, "octet", 0, 255);
+    if (!v || part.size() > 3) return false;
     ++parts;
     if (dot == std::string_view::npos) break;
     s.remove_prefix(dot + 1);
@@ -37,14 +30,14 @@ std::expected<DroneAddress, std::string> parse_drone_mapping(std::string_view te
   };
   const auto eq = text.find('=');
   if (eq == std::string_view::npos) return bad("no '='");
-  const auto vehicle = parse_long(text.substr(0, eq));
-  if (!vehicle || *vehicle < 1 || *vehicle > 65535) return bad("vehicle id must be 1..65535");
+  const auto vehicle = parse::vehicle_id(text.substr(0, eq), "vehicle id");
+  if (!vehicle) return bad(vehicle.error());
   std::string_view address = text.substr(eq + 1);
   DroneAddress out;
   out.vehicle_id = static_cast<int>(*vehicle);
   if (const auto colon = address.find(':'); colon != std::string_view::npos) {
-    const auto port = parse_long(address.substr(colon + 1));
-    if (!port || *port < 1 || *port > 65535) return bad("port must be 1..65535");
+    const auto port = parse::integer_in(address.substr(colon + 1), "port", 1, 65535);
+    if (!port) return bad(port.error());
     out.port = static_cast<std::uint16_t>(*port);
     address = address.substr(0, colon);
   }

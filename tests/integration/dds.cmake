@@ -10,6 +10,7 @@ set(FLOCK_DDS_IT_TESTS
   estop:140
   bad_samples:140
   duplicate_id:60
+  qos_mismatch:60
 )
 foreach(entry ${FLOCK_DDS_IT_TESTS})
   string(REPLACE ":" ";" parts ${entry})

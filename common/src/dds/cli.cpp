@@ -1,6 +1,7 @@
 #include "flock/common/dds/cli.hpp"
 
 #include "flock/common/dds/logging.hpp"
+#include "flock/common/number_parse.hpp"
 
 namespace flock::dds {
 
@@ -16,6 +17,15 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                  "Fast DDS XML profiles file (default: $FLOCK_DDS_PROFILES or config/dds/flock_profiles.xml)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   app.add_option("--preset", o.preset, "Preset name or .conf path (config/presets)")->capture_default_str();
+}
+
+CLI::Validator finite_in(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        auto v = parse::double_in(text, "", min, max);
+        return v ? std::string{} : v.error();
+      },
+      "FINITE in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
 }
 
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,

@@ -38,7 +38,34 @@ std::expected<void, DdsError> load_profiles_once(const std::string& file) {
   return {};
 }
 
+const char* policy_name(fdds::QosPolicyId_t id) {
+  switch (id) {
+    case fdds::DURABILITY_QOS_POLICY_ID: return "DURABILITY";
+    case fdds::PRESENTATION_QOS_POLICY_ID: return "PRESENTATION";
+    case fdds::DEADLINE_QOS_POLICY_ID: return "DEADLINE";
+    case fdds::LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
+    case fdds::OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
+    case fdds::LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
+    case fdds::PARTITION_QOS_POLICY_ID: return "PARTITION";
+    case fdds::RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
+    case fdds::DISABLEPOSITIVEACKS_QOS_POLICY_ID: return "DISABLE_POSITIVE_ACKS";
+    default: return "QoS policy";
+  }
+}
+
 }  // namespace
+
+void detail::report_incompatible_qos(const std::string& topic, const char* side,
+                                     const fdds::IncompatibleQosStatus& status, std::atomic<int>& counter) {
+  counter += static_cast<int>(status.total_count_change);
+  make_logger("dds")->error(
+      "incompatible QoS on topic '{}': this {} refused a remote endpoint on policy {} (id {}, {} so far); "
+      "every node of a swarm must use the same preset and DDS profiles",
+      topic, side, policy_name(status.last_policy_id), static_cast<unsigned>(status.last_policy_id),
+      status.total_count);
+}
 
 std::string default_profiles_file() {
   if (const char* env = std::getenv("FLOCK_DDS_PROFILES"); env != nullptr && *env != '\0') {
@@ -126,10 +153,14 @@ std::expected<fdds::DataWriter*, DdsError> Participant::create_writer(
     return std::unexpected(DdsError{DdsErrc::kProfile, "no data_writer profile '" + profile + "'"});
   }
   if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
-  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos);
+  auto listener = std::make_unique<detail::WriterListener>(topic_name, incompatible_qos_);
+  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener.get(),
+                                                           fdds::StatusMask::offered_incompatible_qos());
   if (writer == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kWriter, "cannot create a writer on '" + topic_name + "'"});
   }
+  std::lock_guard lock(mutex_);
+  writer_listeners_.push_back(std::move(listener));
   return writer;
 }
 

@@ -105,6 +105,16 @@ TEST(NatNetBodyMap, RejectsMalformedSpecs) {
   }
 }
 
+TEST(NatNetBodyMap, VehicleIdsStopAt254LikeDdsIds) {
+  EXPECT_TRUE(parse_body_mapping("2:254").has_value());
+  for (const char* bad : {"2:255", "2:65535", "2:3x", "2:+3", "2x:3"}) {
+    const auto sut = parse_body_mapping(bad);
+    ASSERT_FALSE(sut.has_value()) << bad;
+    EXPECT_NE(sut.error().find(bad), std::string::npos) << sut.error();
+  }
+  EXPECT_NE(parse_body_mapping("2:255").error().find("vehicle id '255' must be in 1..254"), std::string::npos);
+}
+
 TEST(NatNetBodyMap, RejectsDuplicateBodiesAndVehicles) {
   BodyMap sut;
   ASSERT_TRUE(sut.add({2, 3}).has_value());

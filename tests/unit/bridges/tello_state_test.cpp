@@ -143,5 +143,15 @@ TEST(TelloDroneMap, ParsesVehicleEqualsAddressWithOptionalPort) {
   }
 }
 
+TEST(TelloDroneMap, VehicleIdsStopAt254LikeDdsIds) {
+  EXPECT_TRUE(parse_drone_mapping("254=192.168.10.1").has_value());
+  for (const char* bad : {"255=192.168.10.1", "65535=192.168.10.1", "2x=192.168.10.1", "2=192.168.10.1:80x"}) {
+    const auto sut = parse_drone_mapping(bad);
+    ASSERT_FALSE(sut.has_value()) << bad;
+    EXPECT_NE(sut.error().find(bad), std::string::npos) << sut.error();
+  }
+  EXPECT_NE(parse_drone_mapping("255=1.2.3.4").error().find("vehicle id '255' must be in 1..254"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace flock::tello

@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 namespace flock {
@@ -152,6 +156,50 @@ TEST(Config, PresetErrorsNameTheKeyLineAndValue) {
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().message.find("mrf.smoothing"), std::string::npos);
   EXPECT_NE(r.error().message.find("p.conf:2"), std::string::npos);
+}
+
+TEST(Config, RealKeysRefuseInfinityNanAndTrailingGarbageNamingTheValue) {
+  for (const char* text : {"[scenario]\nduration_s = inf\n", "[scenario]\ninit_box_m = +inf\n",
+                           "[scenario]\nduration_s = -inf\n", "[path]\nhold_s = nan\n",
+                           "[scenario]\nduration_s = 120s\n", "[mrf]\nmax_iterations = 30x\n"}) {
+    const auto table = config::parse_config_text(text, "p.conf").value();
+    const auto sut = config::preset_from_table(table, "p", "p.conf");
+    ASSERT_FALSE(sut.has_value()) << text;
+    EXPECT_NE(sut.error().message.find("p.conf:2: bad value for '"), std::string::npos) << sut.error().message;
+  }
+  const auto table = config::parse_config_text("[scenario]\nduration_s = inf\n", "p.conf").value();
+  EXPECT_NE(config::preset_from_table(table, "p", "p.conf").error().message.find("'inf' is not a finite number"),
+            std::string::npos);
+}
+
+TEST(Config, AltitudeMustBeAboveTheFloorAndBelowTenMetres) {
+  for (const char* bad : {"-1", "0", "0.1", "10.5", "1000"}) {
+    const auto table = config::parse_config_text(std::string("[scenario]\naltitude_m = ") + bad + "\n", "p.conf").value();
+    const auto sut = config::preset_from_table(table, "p", "p.conf");
+    ASSERT_FALSE(sut.has_value()) << bad;
+    EXPECT_NE(sut.error().message.find("p.conf:2: scenario.altitude_m"), std::string::npos) << sut.error().message;
+  }
+  for (const char* good : {"0.2", "1.5", "10"}) {
+    const auto table = config::parse_config_text(std::string("[scenario]\naltitude_m = ") + good + "\n", "p.conf").value();
+    EXPECT_TRUE(config::preset_from_table(table, "p", "p.conf").has_value()) << good;
+  }
+}
+
+TEST(Config, WaypointFileLargerThanOneMebibyteIsRefused) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) /
+                   ("flock-wp-" + std::to_string(::getpid()) + "-" +
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream big(dir / "big.txt");
+    for (int i = 0; i < 120000; ++i) big << "0.0 0.0 # padding\n";  // 2.1 MB of valid lines
+  }
+  const std::string text = "[path]\nkind = waypoints\nwaypoints_file = " + (dir / "big.txt").string() + "\n";
+  const auto table = config::parse_config_text(text, (dir / "p.conf").string()).value();
+  const auto sut = config::preset_from_table(table, "p", (dir / "p.conf").string());
+  std::filesystem::remove_all(dir);
+  ASSERT_FALSE(sut.has_value());
+  EXPECT_NE(sut.error().message.find("is larger than 1048576 bytes"), std::string::npos) << sut.error().message;
 }
 
 TEST(Config, ShippedPresetsLoadWithTheirDocumentedValues) {

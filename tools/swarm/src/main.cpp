@@ -8,13 +8,15 @@ int main(int argc, char** argv) {
   flock::swarm::SwarmOptions o;
   flock::dds::add_common_options(app, o.common);
   app.add_option("--vehicles", o.vehicles, "Vehicles, leader included")->capture_default_str()->check(CLI::Range(2, 200));
-  app.add_option("--duration", o.duration_s, "Seconds of flight after START")->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Seconds of flight after START")
+      ->capture_default_str()->check(flock::dds::finite_in(0.1, 86400.0));
   app.add_option("--out", o.out_dir, "Run folder")->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the start positions")->capture_default_str();
   app.add_option("--controller", o.controller, "mrf or vasarhelyi (default: the preset's)");
-  app.add_option("--pose-rate-hz", o.pose_rate_hz, "Sim pose rate (0: one per control period)");
+  app.add_option("--pose-rate-hz", o.pose_rate_hz, "Sim pose rate (0: one per control period)")
+      ->check(flock::dds::finite_in(0.0, 1000.0));
   app.add_option("--start-timeout-s", o.start_timeout_s, "Wait this long for every vehicle before START")
-      ->capture_default_str();
+      ->capture_default_str()->check(flock::dds::finite_in(0.1, 600.0));
   app.add_option("--bin-dir", o.bin_dir, "Where flock-sim/-leader/-agent live (default: next to flock-swarm)");
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");

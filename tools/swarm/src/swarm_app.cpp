@@ -3,6 +3,7 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/status_file.hpp"
+#include "flock/common/number_parse.hpp"
 #include "flock/swarm/monitor.hpp"
 #include "flock/swarm/supervisor.hpp"
 
@@ -57,12 +58,12 @@ std::expected<Fault, std::string> parse_fault(const std::string& text) {
   const auto b = a == std::string::npos ? a : text.find(':', a + 1);
   if (b == std::string::npos) return std::unexpected("fault '" + text + "': expected T:ACTION:ID");
   Fault f;
-  try {
-    f.t_s = std::stod(text.substr(0, a));
-    f.id = std::stoi(text.substr(b + 1));
-  } catch (const std::exception&) {
-    return std::unexpected("fault '" + text + "': T and ID must be numbers");
-  }
+  auto t_s = parse::double_in(text.substr(0, a), "T", 0.0, 1e6);
+  if (!t_s) return std::unexpected("fault '" + text + "': " + t_s.error());
+  auto id = parse::vehicle_id(text.substr(b + 1), "ID");
+  if (!id) return std::unexpected("fault '" + text + "': " + id.error());
+  f.t_s = *t_s;
+  f.id = *id;
   f.action = text.substr(a + 1, b - a - 1);
   if (f.action != "kill" && f.action != "restart" && f.action != "drop-pose") {
     return std::unexpected("fault '" + text + "': ACTION is kill, restart or drop-pose");

@@ -25,6 +25,12 @@ struct ConfigError {
   std::string message;  ///< complete, user-facing: names the file/line/key/value at fault
 };
 
+/// Config and waypoint files larger than this are refused (a config is a few kB).
+inline constexpr std::size_t kMaxFileBytes = 1 << 20;
+/// scenario.altitude_m must lie in [kMinAltitudeM, kMaxAltitudeM]: above the floor, below a lab ceiling.
+inline constexpr double kMinAltitudeM = 0.2;
+inline constexpr double kMaxAltitudeM = 10.0;
+
 struct ConfigEntry {
   std::string value;
   int line = 0;  ///< 1-based; -1 for a --set override

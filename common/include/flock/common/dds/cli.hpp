@@ -23,6 +23,10 @@ struct CommonOptions {
 
 void add_common_options(CLI::App& app, CommonOptions& options);
 
+/// A CLI11 check for a real-valued flag: its text must be a finite number in [min, max]
+/// (flock::parse::double_in; CLI11's own Range lets "nan" through).
+CLI::Validator finite_in(double min, double max);
+
 /// Applies the log level; returns the participant options for `node_name`.
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& options,
                                                                     const std::string& node_name);

@@ -11,10 +11,12 @@
 #include "flock/common/dds/topics.hpp"
 
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
+#include <fastdds/dds/core/status/IncompatibleQosStatus.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -23,6 +25,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <atomic>
 #include <expected>
 #include <functional>
 #include <map>
@@ -81,10 +84,28 @@ class Reader {
 };
 
 namespace detail {
+/// Logs an incompatible-QoS match (a node with another preset or profile) as an error naming the
+/// topic, the side ("reader"/"writer") and the policy, and counts it in `counter`.
+void report_incompatible_qos(const std::string& topic, const char* side, const fdds::IncompatibleQosStatus& status,
+                             std::atomic<int>& counter);
+
+class WriterListener final : public fdds::DataWriterListener {
+ public:
+  WriterListener(std::string topic, std::atomic<int>& counter) : topic_(std::move(topic)), counter_(counter) {}
+  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
+    report_incompatible_qos(topic_, "writer", s, counter_);
+  }
+
+ private:
+  std::string topic_;
+  std::atomic<int>& counter_;
+};
+
 template <class Msg>
 class CallbackListener final : public fdds::DataReaderListener {
  public:
-  explicit CallbackListener(ReaderCallbacks<Msg> cb) : cb_(std::move(cb)) {}
+  CallbackListener(ReaderCallbacks<Msg> cb, std::atomic<int>& incompatible_qos)
+      : cb_(std::move(cb)), incompatible_qos_(incompatible_qos) {}
   void on_data_available(fdds::DataReader* reader) override {
     Msg sample;
     fdds::SampleInfo info;
@@ -102,9 +123,13 @@ class CallbackListener final : public fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     if (cb_.on_matched) cb_.on_matched(s);
   }
+  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
+    report_incompatible_qos(TopicTraits<Msg>::kName, "reader", s, incompatible_qos_);
+  }
 
  private:
   ReaderCallbacks<Msg> cb_;
+  std::atomic<int>& incompatible_qos_;
 };
 }  // namespace detail
 
@@ -129,7 +154,7 @@ class Participant {
                                                    const EndpointOptions& options = {}) {
     auto topic = topic_for<Msg>();
     if (!topic) return std::unexpected(topic.error());
-    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks));
+    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_);
     auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get());
     if (!r) return std::unexpected(r.error());
     std::lock_guard lock(mutex_);
@@ -138,6 +163,8 @@ class Participant {
   }
 
   fdds::DomainParticipant* raw() const { return participant_; }
+  /// Remote endpoints refused so far for an incompatible QoS (each is also logged as an error).
+  int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
 
  private:
@@ -165,7 +192,9 @@ class Participant {
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
   int filter_count_ = 0;
+  std::atomic<int> incompatible_qos_{0};
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  std::vector<std::unique_ptr<fdds::DataWriterListener>> writer_listeners_;
 };
 
 }  // namespace flock::dds
