@@ -9,6 +9,7 @@ add_library(flock_core STATIC
   src/neighbours.cpp
   src/metrics.cpp
   src/leader_path.cpp
+  src/lost_vehicles.cpp
 )
 add_library(flock::core ALIAS flock_core)
 target_include_directories(flock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -109,7 +109,14 @@ void AgentNode::on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedD
 }
 
 void AgentNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
-  if (p.id() != static_cast<std::uint32_t>(options_.id)) return;  // another vehicle's pose
+  if (p.id() != static_cast<std::uint32_t>(options_.id)) {
+    // Another vehicle's pose: kept only as where its airframe is, should its state stop. A bad
+    // one is dropped here and counted by that vehicle's own agent.
+    if (dds::validate(p, limits_) || !p.tracking_valid()) return;
+    std::lock_guard lock(mutex_);
+    other_pose_m_[p.id()] = dds::to_vec(p.position_enu_m());
+    return;
+  }
   {
     std::lock_guard lock(mutex_);
     own_pose_instance_ = info.instance_handle;
@@ -192,7 +199,9 @@ dds::Freshness AgentNode::freshness(double now_s) const {
   if (pose_) f.pose_age_s = now_s - pose_rx_s_;
   for (const auto& [id, o] : others_) {
     if (o.state.role() == msg::ROLE_LEADER) {
-      const double age = o.alive ? now_s - o.rx_s : 1e9;
+      // A leader that hovers without its pose, lands or stopped its motors leads nowhere: lost.
+      const bool leads = o.alive && !core::leader_counts_as_lost(dds::reported_flight(o.state));
+      const double age = leads ? now_s - o.rx_s : 1e9;
       if (!f.leader_age_s || age < *f.leader_age_s) f.leader_age_s = age;
     }
   }
@@ -253,6 +262,11 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   ++steps_;
   if (auto t = machine_.update(now_s, freshness(now_s))) log_transition(*t, now_s);
   if (!pose_) return std::nullopt;  // nothing known about ourselves yet: stay silent
+  if (now_s - pose_rx_s_ > preset_.failsafe.pose_timeout_s) {
+    // Pose lost: nothing measures our motion any more, so no velocity is claimed.
+    velocity_est_mps_.setZero();
+    prev_pose_.reset();
+  }
 
   const bool planar = preset_.mrf.dimension == 2;
   core::VehicleState self;
@@ -271,12 +285,31 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   for (auto& [id, o] : others_) {
     const double age = now_s - o.rx_s;
     if (!o.alive || age > preset_.failsafe.neighbour_timeout_s) {
+      // Its state is lost, its airframe is not: a stationary obstacle at its latest pose (or its
+      // last state's position) until it is known to be on the ground.
+      core::OtherVehicle known;
+      known.last_state = dds::to_core(o.state, planar);
+      known.state_fresh = false;
+      known.last_flight = dds::reported_flight(o.state);
+      if (auto p = other_pose_m_.find(id); p != other_pose_m_.end()) known.latest_pose_position_m = p->second;
+      const auto obstacle = core::clique_member(known, planar);
       if (!o.dropped) {
         o.dropped = true;
-        log_->warn("vehicle {} dropped from the neighbours: {}", id,
+        o.on_ground = false;
+        log_->warn("vehicle {} lost ({}): kept in the clique as an obstacle at its {} until it is on the ground", id,
                    o.alive ? "no state for " + std::to_string(static_cast<int>(age * 1e3)) + " ms"
-                           : std::string("liveliness lost"));
+                           : std::string("liveliness lost"),
+                   known.latest_pose_position_m ? "pose" : "last state's position");
       }
+      if (!obstacle) {
+        if (!o.on_ground) {
+          o.on_ground = true;
+          log_->info("vehicle {} is on the ground: no longer an obstacle", id);
+        }
+        continue;
+      }
+      o.on_ground = false;
+      others.push_back(*obstacle);
       continue;
     }
     // Bring the neighbour to the instant of our own pose: on one clock, its state is older by
@@ -359,7 +392,7 @@ AgentNode::Outgoing AgentNode::outgoing_locked(const core::Vec3& v, const core::
   s.role(options_.leader ? msg::ROLE_LEADER : msg::ROLE_FOLLOWER);
   s.mode(dds::to_msg(machine_.mode()));
   s.reason(dds::to_msg(machine_.reason()));
-  s.stamp_ns(stamp);
+  s.stamp_ns(pose_->stamp_ns());  // the state is as old as the pose it was computed from
   s.position_enu_m(pose_->position_enu_m());
   s.velocity_enu_mps(dds::to_msg(velocity_est_mps_));
   s.last_input_enu_mps2(dds::to_msg(u));

@@ -4,13 +4,14 @@
 set(FLOCK_DDS_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/dds)
 set(FLOCK_DDS_IT_TESTS
   swarm_forms:200
-  kill_agent:180
+  kill_agent:200
   leader_restart:180
   pose_loss:140
   estop:140
   bad_samples:140
   duplicate_id:60
   qos_mismatch:60
+  leader_pose_loss:140
 )
 foreach(entry ${FLOCK_DDS_IT_TESTS})
   string(REPLACE ":" ";" parts ${entry})

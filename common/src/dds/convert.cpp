@@ -17,6 +17,17 @@ core::VehicleState to_core(const msg::UavState& s, bool planar) {
   return v;
 }
 
+core::ReportedFlight reported_flight(const msg::UavState& s) {
+  switch (s.mode()) {
+    case msg::MODE_HOLD:
+      return s.reason() == msg::REASON_POSE_LOST ? core::ReportedFlight::kHoldPoseLost : core::ReportedFlight::kNominal;
+    case msg::MODE_LANDING: return core::ReportedFlight::kLanding;
+    case msg::MODE_LANDED: return core::ReportedFlight::kLanded;
+    case msg::MODE_EMERGENCY: return core::ReportedFlight::kEmergency;
+    default: return core::ReportedFlight::kNominal;
+  }
+}
+
 msg::Mode to_msg(Mode m) { return static_cast<msg::Mode>(static_cast<int>(m)); }
 msg::Reason to_msg(Reason r) { return static_cast<msg::Reason>(static_cast<int>(r)); }
 Mode from_msg(msg::Mode m) { return static_cast<Mode>(static_cast<int>(m)); }

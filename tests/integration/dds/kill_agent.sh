@@ -1,16 +1,37 @@
 #!/usr/bin/env bash
-# Killing one agent mid-run (SIGKILL) leaves the others flocking and safe: they drop it from their
-# neighbours, stay in FLOCKING, and the flock keeps d_min >= 0.24 m with no unsafe step.
+# Killing one agent mid-run (SIGKILL) leaves the others flocking and safe (issue 9, item 2): its
+# airframe hovers on (the sim holds it, then lands it 5 s later), so the others keep it in their
+# cliques as an obstacle, at its pose, until it is on the ground, and stay >= 2 r_coll = 0.24 m
+# from everyone, vehicle 4 included. Distances are checked twice: from the monitor (which records
+# vehicle 4 from its pose once its state stops) and from the sim's own pose topic (flock-ctl echo).
 source "$(dirname "$0")/lib.sh"
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 45 --out "$WORK/run" --domain $((102 + DOMAIN_SHIFT)) \
+DOM=$((102 + DOMAIN_SHIFT))
+"$BIN/flock-ctl" echo pose --domain "$DOM" --swarm it-kill --duration 150 > "$WORK/pose.txt" 2>"$WORK/echo.err" &
+PIDS+=($!)
+ECHO=$!
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 55 --out "$WORK/run" --domain "$DOM" \
   --swarm it-kill --no-plot --log-level info --fault 28:kill:4 > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
+kill "$ECHO" 2>/dev/null || true
+wait "$ECHO" 2>/dev/null || true
+KILL_T=28.0
 check 'any(c["name"] == "agent-4" and c["last_exit"] == "signal 9" for c in sup["children"])' "agent 4 was killed"
 check 'sup["unexpected_exits"] == 0' "no other process died"
 check 'all(st("agent-%d" % i)["mode"] == "FLOCKING" for i in (2,3,5,6,7))' "the others still flock"
-check 'all("vehicle 4 dropped from the neighbours" in log("agent-%d" % i) for i in (2,3,5,6,7))' "every agent dropped vehicle 4"
-# The killed vehicle is out of the swarm (the sim hovers and then lands it); the others must stay
-# 2 r_coll = 0.24 m apart from each other all along.
-check 'min(pair_distances(exclude={4})) >= 0.24' "the others stay >= 0.24 m apart throughout"
-check 'min(pair_distances(until_t=28.0)) >= 0.24' "everyone >= 0.24 m apart before the kill"
-check 'all(r["id"] != "4" for r in rows() if float(r["t_s"]) > 29.5)' "vehicle 4 gone from the monitor"
-check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 35]) >= 0.9' "order over the last 10 s >= 0.9"
+check 'all("vehicle 4 lost" in log("agent-%d" % i) and "kept in the clique as an obstacle at its pose" in log("agent-%d" % i) for i in (2,3,5,6,7))' \
+      "every agent kept vehicle 4 as an obstacle at its pose"
+check 'all("vehicle 4 is on the ground" in log("agent-%d" % i) for i in (2,3,5,6,7))' "… until it was on the ground"
+# The monitor: vehicle 4 stays in the record (mode LOST, from its pose) while it is airborne.
+check 'sum(1 for r in rows() if r["id"] == "4" and r["mode"] == "LOST" and float(r["t_s"]) < '$KILL_T' + 5) >= 50' \
+      "the monitor records vehicle 4 from its pose after the kill (mode LOST)"
+check 'all(float(r["pz_m"]) > 0.15 for r in rows() if r["id"] == "4" and r["mode"] == "LOST")' "… only while it is airborne"
+check 'min(pair_distances()) >= 0.24' "everyone >= 0.24 m apart throughout, vehicle 4 included (monitor)"
+check 's["d_min_m"] >= 0.24 and s["unsafe_steps"] == 0' "the summary's d_min counts every airframe"
+# The sim's own poses, independent of any DDS node under test.
+check 'len(pose_pairs()) > 1000' "the sim's poses were echoed"
+check 'sum(1 for t, d, a, b in pose_pairs() if 4 in (a, b) and t > sup["start_wall_s"] + '$KILL_T' + 1) > 100' \
+      "vehicle 4 was airborne after the kill (sim poses)"
+check 'min(d for t, d, a, b in pose_pairs() if t > sup["start_wall_s"]) >= 0.24' \
+      "every airborne pair >= 0.24 m apart, vehicle 4 included (sim poses)"
+# A hovering airframe in the cliques pulls the flock out of alignment while it is up (order
+# ~0.65-0.95 until it lands, docs/failsafes.md); the flock re-forms after it is down.
+check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 45]) >= 0.9' "order over the last 10 s >= 0.9"

@@ -55,6 +55,38 @@ def pair_distances(exclude=(), until_t=float("inf")):
             frames[r["t_s"]].append((float(r["px_m"]), float(r["py_m"]), float(r["pz_m"])))
     out = [math.dist(a, b) for f in frames.values() for i, a in enumerate(f) for b in f[i + 1:]]
     return out or [float("inf")]
+def echoed(name):
+    """Samples a `flock-ctl echo pose|state > WORK/NAME` printed, in arrival order: dicts with id,
+    stamp_s, p (x, y, z) and, for states, mode and v."""
+    import re
+    out = []
+    pat = re.compile(r"(pose|state) id (\d+) (?:\S+ (\S+) )?stamp (-?\d+) p \(([^)]*)\)(?: v \(([^)]*)\))?")
+    for line in open(os.path.join(os.path.dirname(run), name)):
+        m = pat.match(line)
+        if not m: continue
+        d = {"id": int(m.group(2)), "mode": m.group(3), "stamp_s": int(m.group(4)) * 1e-9,
+             "p": tuple(float(x) for x in m.group(5).split(","))}
+        if m.group(6): d["v"] = tuple(float(x) for x in m.group(6).split(","))
+        out.append(d)
+    return out
+LANDED_Z_M = 0.15  # a pose this low is an airframe on the ground (docs/failsafes.md)
+def pose_pairs(name="pose.txt"):
+    """(stamp_s, distance, id_a, id_b) of every pair of airborne vehicles (z > LANDED_Z_M) in each
+    burst of poses the sim published (one burst per pose tick: a new burst starts when an id repeats)."""
+    import math
+    out, burst = [], {}
+    def close():
+        f = [(i, q) for i, q in burst.items() if q["p"][2] > LANDED_Z_M]
+        for k, (i, a) in enumerate(f):
+            for j, b in f[k + 1:]:
+                out.append((a["stamp_s"], math.dist(a["p"], b["p"]), i, j))
+    for q in echoed(name):
+        if q["id"] in burst:
+            close()
+            burst = {}
+        burst[q["id"]] = q
+    close()
+    return out
 ok = eval(expr)
 print(("ok:   " if ok else "FAIL: ") + msg + "   [" + expr + "]")
 sys.exit(0 if ok else 1)

@@ -258,8 +258,9 @@ int run_ctl(int argc, char** argv) {
     }
     if (topic == "state") {
       return echo<msg::UavState>(c, [](const msg::UavState& s) {
-        return fmt::format("state id {} {} {} p {} v {} seq {}", s.id(), s.role() == msg::ROLE_LEADER ? "leader" : "follower",
-                           mode(s.mode()), vec(s.position_enu_m()), vec(s.velocity_enu_mps()), s.control_seq());
+        return fmt::format("state id {} {} {} stamp {} p {} v {} seq {}", s.id(),
+                           s.role() == msg::ROLE_LEADER ? "leader" : "follower", mode(s.mode()), s.stamp_ns(),
+                           vec(s.position_enu_m()), vec(s.velocity_enu_mps()), s.control_seq());
       }, count, duration_s);
     }
     if (topic == "velocity_command") {

@@ -3,6 +3,8 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
+#include <flock/core/lost_vehicles.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -58,6 +60,14 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
   if (auto r = self->participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
     return std::unexpected(r.error());
   }
+  dds::ReaderCallbacks<msg::MocapPose> pose_cb;
+  pose_cb.on_sample = [raw](const msg::MocapPose& p, const auto&) {
+    if (dds::validate(p, raw->limits_) || !p.tracking_valid()) return;  // the vehicle's agent counts it
+    const core::Vec3 v = p.velocity_valid() ? dds::to_vec(p.velocity_enu_mps()) : core::Vec3::Zero();
+    std::lock_guard lock(raw->mutex_);
+    raw->posed_[p.id()] = Posed{dds::to_vec(p.position_enu_m()), v, dds::mono_now_s()};
+  };
+  if (auto r = self->participant_->make_reader<msg::MocapPose>(pose_cb); !r) return std::unexpected(r.error());
   dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
   cmd_cb.on_sample = [raw](const msg::VelocityCommand& c, const auto&) {
     if (c.pose_stamp_ns() <= 0 || c.stamp_ns() < c.pose_stamp_ns()) return;
@@ -97,13 +107,27 @@ int Monitor::vehicles_alive(double now_s) const {
 void Monitor::sample(double t_s, double now_s) {
   std::vector<common::RecordedVehicle> frame;
   {
+    const double current_s = 6.0 * preset_.mrf.period_s;  // two deadlines late: not current
     std::lock_guard lock(mutex_);
     for (const auto& [id, s] : seen_) {
-      if (now_s - s.rx_s > 6.0 * preset_.mrf.period_s) continue;  // two deadlines late: not current
+      if (now_s - s.rx_s > current_s) continue;
       common::RecordedVehicle v;
       v.state = dds::to_core(s.state, false);
       v.mode = std::string(dds::to_string(dds::from_msg(s.state.mode())));
       for (auto n : s.state.neighbour_ids()) v.neighbour_ids.push_back(static_cast<int>(n));
+      frame.push_back(std::move(v));
+    }
+    for (const auto& [id, p] : posed_) {
+      if (now_s - p.rx_s > current_s || p.position_m.z() <= core::kLandedAltitude_m) continue;
+      const auto s = seen_.find(id);
+      if (s != seen_.end() && now_s - s->second.rx_s <= current_s) continue;  // recorded from its state
+      common::RecordedVehicle v;
+      v.state.id = static_cast<int>(id);
+      v.state.role = s != seen_.end() && s->second.state.role() == msg::ROLE_LEADER ? core::Role::kLeader
+                                                                                     : core::Role::kFollower;
+      v.state.position_m = p.position_m;
+      v.state.velocity_mps = p.velocity_mps;
+      v.mode = "LOST";
       frame.push_back(std::move(v));
     }
   }
@@ -121,7 +145,7 @@ void Monitor::sample(double t_s, double now_s) {
   double effort = 0;
   int followers = 0;
   for (const auto& v : frame) {
-    if (v.state.role == core::Role::kLeader) continue;
+    if (v.state.role == core::Role::kLeader || v.mode == "LOST") continue;
     effort += v.state.last_input_mps2.norm();
     ++followers;
   }

@@ -5,12 +5,17 @@
 // mission commands. It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
 // 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
 // failsafe.neighbour_timeout_s (and alive by liveliness), guidance, then it publishes its UavState
-// and its VelocityCommand. Failsafe policy (architecture.md) lives here and in ModeMachine, never
+// (stamped with the pose it was computed from) and its VelocityCommand. A vehicle whose state is
+// lost stays in the clique as a stationary obstacle at its latest pose (other ids' poses are kept
+// for this), else at its last state's position, until it is known to be on the ground
+// (core/lost_vehicles.hpp). A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
+// counts as lost. Failsafe policy (architecture.md) lives here and in ModeMachine, never
 // in core. It refuses to start when another process already publishes its id. DDS listeners and
 // the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
 // wait for the next step. Neighbour states are predicted (p + v·t + u·t²/2, v + u·t) to the
 // stamp of the own pose (the agents' phases differ by up to one period). Own velocity: from the
-// pose sample if it carries one, else a filtered finite difference of positions.
+// pose sample if it carries one, else a filtered finite difference of positions; zero once the
+// own pose is older than failsafe.pose_timeout_s.
 
 #include "flock/agent/guidance.hpp"
 #include "flock/common/dds/logging.hpp"
@@ -57,7 +62,8 @@ class AgentNode {
     double rx_s = 0.0;
     eprosima::fastrtps::rtps::InstanceHandle_t writer;
     bool alive = true;
-    bool dropped = false;
+    bool dropped = false;    ///< state lost: an obstacle until on the ground
+    bool on_ground = false;  ///< lost and known to be on the ground: out of the clique
   };
 
   AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance);
@@ -105,6 +111,7 @@ class AgentNode {
   // others
   std::map<std::uint32_t, Other> others_;
   std::optional<double> leader_rx_s_;
+  std::map<std::uint32_t, core::Vec3> other_pose_m_;  ///< latest valid pose position of every other id
   // own output memory
   core::Vec3 last_input_mps2_ = core::Vec3::Zero();
   std::uint32_t control_seq_ = 0;

@@ -4,6 +4,7 @@
 
 #include "flock/common/dds/mode_machine.hpp"
 
+#include <flock/core/lost_vehicles.hpp>
 #include <flock/core/types.hpp>
 #include <flock/msg/flock_msgs.h>
 
@@ -20,6 +21,8 @@ inline msg::Vector3 to_msg(const core::Vec3& v) {
 
 /// The state sample as core sees it. `planar` zeroes z, for 2-D controllers.
 core::VehicleState to_core(const msg::UavState& s, bool planar);
+/// The state's mode and reason as the neighbour safety rules of core see them.
+core::ReportedFlight reported_flight(const msg::UavState& s);
 
 msg::Mode to_msg(Mode m);
 msg::Reason to_msg(Reason r);

@@ -6,6 +6,9 @@
 // flock-experiment), publishes SwarmMetrics, and sends the swarm's mission commands. Deadline
 // misses and rejected samples are the sums of the counters every vehicle reports in its state,
 // plus the monitor's own; it validates every state like an agent does (bad samples are not recorded).
+// It reads the pose topic too: an airframe whose state stopped (or never came) but whose pose is
+// current and above core::kLandedAltitude_m is recorded from its pose, with mode LOST, so that
+// d_min and the unsafe count cover every vehicle still flying.
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/participant.hpp"
@@ -42,7 +45,8 @@ class Monitor {
   bool send_mission(dds::Mission mission, std::uint32_t target_id = 0);
   /// Vehicles whose state arrived within the last second.
   int vehicles_alive(double now_s) const;
-  /// Records one frame at scenario time t_s: vehicles whose state is at most two deadlines (6·Δt) old.
+  /// Records one frame at scenario time t_s: vehicles whose state is at most two deadlines (6·Δt)
+  /// old, and every other vehicle whose pose is that fresh and airborne (mode LOST).
   void sample(double t_s, double now_s);
   Progress progress(double now_s) const;
   std::map<std::string, double> extras() const;
@@ -61,6 +65,12 @@ class Monitor {
   std::shared_ptr<spdlog::logger> log_;
   mutable std::mutex mutex_;
   std::map<std::uint32_t, Seen> seen_;
+  struct Posed {
+    core::Vec3 position_m;
+    core::Vec3 velocity_mps;
+    double rx_s = 0.0;
+  };
+  std::map<std::uint32_t, Posed> posed_;  ///< latest valid pose of every id
   std::vector<double> latency_us_;
   std::uint64_t own_deadline_misses_ = 0;
   dds::ValidationLimits limits_;
