@@ -18,3 +18,4 @@ for i in 2 3 4 5 6 7; do
 done
 check "0 <= st('sim')['estop_latency_ms_max'] <= 100" "the sim stopped within 100 ms"
 check "st('sim')['landed'] == 7 and all(st('sim')['vehicle_%d_motors_off' % i] == 1 for i in range(1, 8))" "every motor is off"
+check 's["unsafe_steps"] == 0 and min(pair_distances()) >= 0.24' "every vehicle >= 0.24 m apart, before and after the stop"

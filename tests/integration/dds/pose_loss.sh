@@ -14,4 +14,4 @@ check "abs(st('agent-3')['pose_lost_landing_t_s'] - st('agent-3')['pose_lost_hol
 check "st('agent-3')['mode'] in ('LANDING', 'LANDED')" "agent 3 stays down"
 check "st('sim')['vehicle_3_landed'] == 1" "the sim saw vehicle 3 land"
 check "all(st('agent-%d' % i)['mode'] == 'FLOCKING' for i in (2,4,5))" "the others still flock"
-check 's["unsafe_steps"] == 0' "no unsafe step"
+check 's["unsafe_steps"] == 0 and min(pair_distances()) >= 0.24' "no unsafe step; everyone >= 0.24 m apart, vehicle 3 included"

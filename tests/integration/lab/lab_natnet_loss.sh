@@ -9,6 +9,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 STOP_AFTER_S=20
 start_lab --lab-stop-natnet-after-s "$STOP_AFTER_S"
 takeoff
+record_sim_positions
 ctl start --wait-s 3
 wait_for "'natnet_stopped_t_s' in sim" $((STOP_AFTER_S + 5)) "the NatNet stream stopped"
 wait_for "sim.get('landed') == $VEHICLES" 10 "every vehicle landed"
@@ -35,3 +36,7 @@ check "all(abs(sim['vehicle_%d_landing_after_stop_t_s' % i] - sim['natnet_stoppe
 check "all(sim['vehicle_%d_drift_after_stop_m' % i] <= 0.4 for i in $IDS)" "no vehicle drifted more than 0.4 m after the stop"
 check "all(sim['vehicle_%d_flight' % i] == 'landed' for i in $IDS)" "every vehicle is on the ground"
 check "'no NatNet frame' in log('mocap-bridge')" "flock-mocap-bridge reported the lost stream"
+# Every airframe, from the sim's own positions (no node under test reports them), from takeoff to
+# the last landing: >= 0.2 m apart (lab_flight's bound), through the hover and the landing.
+check "len(sim_pairs()) > 10" "the sim's positions were sampled"
+check "min(sim_pairs()) >= 0.2" "every airborne pair >= 0.2 m apart throughout (sim positions)"

@@ -85,8 +85,38 @@ def events(name): return [e["text"] for e in st(name).get("events", [])]
 def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
 sim = st("sim")
 s = load(os.path.join(run, "summary.json"))
+def sim_pairs(airborne_z_m=0.15):
+    # Distances of every airborne pair (z > airborne_z_m) in each sample of record_sim_positions.
+    import math
+    out = []
+    for line in open(os.path.join(run, "sim_positions.jsonl")):
+        f = [p for p in json.loads(line) if p[2] > airborne_z_m]
+        out += [math.dist(a, b) for i, a in enumerate(f) for b in f[i + 1:]]
+    return out
 print(eval(expr))
 PY
+}
+
+# record_sim_positions: in the background, appends every vehicle's true position from each
+# rewrite of status/sim.json (twice a second) to sim_positions.jsonl, for sim_pairs() in checks.
+record_sim_positions() {
+  python3 - "$RUN" "$VEHICLES" > /dev/null 2>&1 <<'PY' &
+import json, os, sys, time
+run, n = sys.argv[1], int(sys.argv[2])
+path, last = os.path.join(run, "status", "sim.json"), None
+with open(os.path.join(run, "sim_positions.jsonl"), "a") as out:
+    while True:
+        time.sleep(0.1)
+        try:
+            with open(path) as f: text = f.read()
+            if text == last: continue
+            sim, last = json.loads(text), text
+            out.write(json.dumps([[sim["vehicle_%d_%s_m" % (i, a)] for a in "xyz"] for i in range(1, n + 1)]) + "\n")
+            out.flush()
+        except (OSError, ValueError, KeyError):
+            pass
+PY
+  PID[sim-positions]=$!
 }
 
 # wait_for EXPR TIMEOUT_S MESSAGE: polls py EXPR until it prints True.
