@@ -25,7 +25,8 @@ AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::un
       rejects_(log_),
       status_(options_.status_file),
       machine_(preset.failsafe, !options_.leader),
-      dt_s_(preset.mrf.period_s) {}
+      dt_s_(preset.mrf.period_s),
+      obstacle_range_m_(preset.mrf.desired_distance_m()) {}
 
 AgentNode::~AgentNode() { participant_.reset(); }
 
@@ -225,7 +226,10 @@ void AgentNode::log_transition(const dds::Transition& t, double now_s) {
                (now_s - pose_rx_s_) * 1e3, preset_.failsafe.land_after_s);
   }
   if (t.to == dds::Mode::kLanding && t.reason == dds::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
-  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kLeaderLost) status_.set("leader_lost_hold_t_s", w);
+  // When the hold began: a pose-lost blip inside it (HOLD -> HOLD) does not restart it.
+  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kLeaderLost && t.from != dds::Mode::kHold) {
+    status_.set("leader_lost_hold_t_s", w);
+  }
 }
 
 void AgentNode::on_mission(const msg::MissionCommand& m) {
@@ -292,14 +296,15 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
       known.state_fresh = false;
       known.last_flight = dds::reported_flight(o.state);
       if (auto p = other_pose_m_.find(id); p != other_pose_m_.end()) known.latest_pose_position_m = p->second;
-      const auto obstacle = core::clique_member(known, planar);
+      const auto obstacle = core::clique_member(known, self.position_m, obstacle_range_m_, planar);
       if (!o.dropped) {
         o.dropped = true;
         o.on_ground = false;
-        log_->warn("vehicle {} lost ({}): kept in the clique as an obstacle at its {} until it is on the ground", id,
+        log_->warn("vehicle {} lost ({}): kept in the clique as an obstacle at its {} (within {:.2f} m) until it is "
+                   "on the ground", id,
                    o.alive ? "no state for " + std::to_string(static_cast<int>(age * 1e3)) + " ms"
                            : std::string("liveliness lost"),
-                   known.latest_pose_position_m ? "pose" : "last state's position");
+                   known.latest_pose_position_m ? "pose" : "last state's position", obstacle_range_m_);
       }
       if (!obstacle) {
         if (!o.on_ground) {

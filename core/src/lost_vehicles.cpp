@@ -9,14 +9,20 @@ bool known_on_ground(const OtherVehicle& other) {
   return other.latest_pose_position_m && other.latest_pose_position_m->z() <= kLandedAltitude_m;
 }
 
-std::optional<VehicleState> clique_member(const OtherVehicle& other, bool planar) {
+std::optional<VehicleState> clique_member(const OtherVehicle& other, const Vec3& self_position_m,
+                                          double obstacle_range_m, bool planar) {
   if (other.state_fresh) return other.last_state;
   if (known_on_ground(other)) return std::nullopt;
   VehicleState obstacle = other.last_state;
   if (other.latest_pose_position_m) obstacle.position_m = *other.latest_pose_position_m;
   obstacle.velocity_mps.setZero();
   obstacle.last_input_mps2.setZero();
-  if (planar) obstacle.position_m.z() = 0.0;
+  Vec3 self = self_position_m;
+  if (planar) {
+    obstacle.position_m.z() = 0.0;
+    self.z() = 0.0;
+  }
+  if ((obstacle.position_m - self).norm() > obstacle_range_m) return std::nullopt;
   return obstacle;
 }
 

@@ -9,7 +9,9 @@ check 'any(c["name"] == "leader" and c["starts"] == 2 for c in sup["children"])'
 check 'sup["unexpected_exits"] == 0' "no process died unexpectedly"
 for i in 2 3 4 5 6 7; do
   check "'FLOCKING -> HOLD (leader-lost)' in events('agent-$i')" "agent $i held when the leader died"
-  check "st('agent-$i')['leader_lost_hold_t_s'] - (sup['start_wall_s'] + 15) <= fs['leader_timeout_s'] + 0.6" \
+  # The first leader-lost hold after the kill (a leader reporting HOLD (pose-lost) under load also
+  # counts as lost, so later short holds may follow).
+  check "min(e['t_s'] for e in st('agent-$i')['events'] if e['text'].endswith('HOLD (leader-lost)') and e['t_s'] > sup['start_wall_s'] + 15) - (sup['start_wall_s'] + 15) <= fs['leader_timeout_s'] + 0.6" \
         "agent $i held within leader_timeout_s (+0.6 s for the liveliness/step granularity)"
   check "events('agent-$i').index('FLOCKING -> HOLD (leader-lost)') < len(events('agent-$i')) - 1 and events('agent-$i')[-1] == 'HOLD -> FLOCKING (none)'" \
         "agent $i resumed flocking after the restart"

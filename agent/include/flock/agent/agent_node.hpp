@@ -7,8 +7,8 @@
 // failsafe.neighbour_timeout_s (and alive by liveliness), guidance, then it publishes its UavState
 // (stamped with the pose it was computed from) and its VelocityCommand. A vehicle whose state is
 // lost stays in the clique as a stationary obstacle at its latest pose (other ids' poses are kept
-// for this), else at its last state's position, until it is known to be on the ground
-// (core/lost_vehicles.hpp). A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
+// for this), else at its last state's position, while it is within the desired distance d_t and
+// until it is known to be on the ground (core/lost_vehicles.hpp). A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
 // counts as lost. Failsafe policy (architecture.md) lives here and in ModeMachine, never
 // in core. It refuses to start when another process already publishes its id. DDS listeners and
 // the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
@@ -99,6 +99,7 @@ class AgentNode {
   dds::StatusFile status_;
   dds::ModeMachine machine_;
   const double dt_s_;
+  const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
 
   mutable std::mutex mutex_;
   // own pose

@@ -5,7 +5,10 @@
 // and input) at its latest known position, which is its latest pose when a pose source still
 // publishes one, else the position of its last state. It is known to be on the ground when its
 // last state reported LANDED, or when its latest pose is at most kLandedAltitude_m above the
-// ground (z, ENU, metres). Pure: no clock, no I/O; the caller says what is fresh.
+// ground (z, ENU, metres). It enters a vehicle's clique only while it is within `obstacle_range_m`
+// of that vehicle: the agent passes the desired distance d_t, inside which the pair potential only
+// repels, so a hovering airframe pushes its neighbours away and never holds the flock back.
+// Pure: no clock, no I/O; the caller says what is fresh.
 
 #include "flock/core/types.hpp"
 
@@ -41,9 +44,11 @@ struct OtherVehicle {
 /// True when a vehicle is known to be on the ground (see the header comment).
 bool known_on_ground(const OtherVehicle& other);
 
-/// The vehicle as it enters the clique: its last state when fresh (the caller predicts it),
-/// else a stationary obstacle at its latest known position; nullopt once it is known to be on the
-/// ground. `planar`: z of the obstacle set to 0 (2-D runs).
-std::optional<VehicleState> clique_member(const OtherVehicle& other, bool planar);
+/// The vehicle as it enters the clique of the vehicle at `self_position_m`: its last state when
+/// fresh (the caller predicts it), else a stationary obstacle at its latest known position while
+/// that is within `obstacle_range_m`; nullopt once it is known to be on the ground or while it is
+/// farther. `planar`: z of the obstacle set to 0 and distances taken in the plane (2-D runs).
+std::optional<VehicleState> clique_member(const OtherVehicle& other, const Vec3& self_position_m,
+                                          double obstacle_range_m, bool planar);
 
 }  // namespace flock::core
