@@ -10,6 +10,7 @@ add_library(flock_core STATIC
   src/metrics.cpp
   src/leader_path.cpp
   src/lost_vehicles.cpp
+  src/velocity_estimator.cpp
 )
 add_library(flock::core ALIAS flock_core)
 target_include_directories(flock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
