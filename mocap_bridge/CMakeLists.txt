@@ -30,10 +30,16 @@ if(NOT FLOCK_BUILD_FUZZ)
   add_library(flock_natnet_server STATIC src/natnet_server.cpp)
   add_library(flock::natnet_server ALIAS flock_natnet_server)
   target_link_libraries(flock_natnet_server PUBLIC flock::natnet flock::udp)
+
+  # flock::mocap_tracking — frame advance, frozen bodies, jump gate, per-body velocity (pure).
+  add_library(flock_mocap_tracking STATIC src/pose_tracker.cpp)
+  add_library(flock::mocap_tracking ALIAS flock_mocap_tracking)
+  target_include_directories(flock_mocap_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(flock_mocap_tracking PUBLIC flock::core)
 endif()
 
 # flock-mocap-bridge: the DDS node (needs the DDS layer of common/).
 if(FLOCK_DDS_ENABLED AND TARGET flock_dds)
   add_executable(flock-mocap-bridge app/main.cpp app/mocap_bridge_node.cpp)
-  target_link_libraries(flock-mocap-bridge PRIVATE flock::natnet_client flock::dds)
+  target_link_libraries(flock-mocap-bridge PRIVATE flock::natnet_client flock::mocap_tracking flock::dds)
 endif()

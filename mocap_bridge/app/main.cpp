@@ -29,6 +29,22 @@ int main(int argc, char** argv) {
   app.add_option("--natnet-version", version, "Parse frames as this version (e.g. 4.1) instead of SERVERINFO's");
   app.add_option("--mocap-rate-hz", options.mocap_rate_hz, "Motive frame rate; pose deadline = 3 periods")
       ->capture_default_str()->check(flock::dds::finite_in(1.0, 1000.0));
+  auto& t = options.tracking;
+  app.add_option("--position-noise-m", t.estimator.position_noise_m,
+                 "Motive's position noise (1 sigma); sets the velocity filter's gains")
+      ->capture_default_str()->check(flock::dds::finite_in(1e-6, 0.1));
+  app.add_option("--max-body-speed-mps", t.estimator.max_speed_mps,
+                 "Velocity estimates are clamped to this; the jump gate allows this speed")
+      ->capture_default_str()->check(flock::dds::finite_in(0.1, 50.0));
+  app.add_option("--jump-gate-m", t.jump_gate_m,
+                 "A pose this far (plus max speed x dt) from its track is refused: body untracked")
+      ->capture_default_str()->check(flock::dds::finite_in(0.001, 10.0));
+  app.add_option("--frozen-body-s", t.frozen_body_s,
+                 "A body whose pose stays bit-identical this long is untracked (0: off)")
+      ->capture_default_str()->check(flock::dds::finite_in(0.0, 10.0));
+  app.add_option("--track-reinit-s", t.estimator.reinit_after_s,
+                 "A body without an accepted pose this long starts a new track")
+      ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& b : bodies) {

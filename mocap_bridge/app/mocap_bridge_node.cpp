@@ -8,10 +8,18 @@
 
 namespace flock::mocap {
 
+using mocap::BodyVerdict;
+using mocap::FrameVerdict;
+
 std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::create(
     const dds::ParticipantOptions& dds_options, MocapBridgeOptions options) {
   if (options.bodies.empty()) return std::unexpected(std::string("no --body RIGID_BODY:VEHICLE mapping given"));
-  if (options.mocap_rate_hz <= 0.0) return std::unexpected(std::string("--mocap-rate-hz must be > 0"));
+  if (!(options.mocap_rate_hz > 0.0 && options.mocap_rate_hz <= 10000.0)) {
+    return std::unexpected("--mocap-rate-hz must be within (0, 10000], got " + std::to_string(options.mocap_rate_hz));
+  }
+  if (auto ok = mocap::validate(options.tracking); !ok) {
+    return std::unexpected("pose tracking: " + ok.error().field + " " + ok.error().message);
+  }
   auto client = natnet::NatNetClient::create(options.natnet);
   if (!client) return std::unexpected("NatNet client: " + client.error().message);
   std::unique_ptr<MocapBridgeNode> self(new MocapBridgeNode(std::move(options), std::move(*client)));
@@ -25,13 +33,39 @@ std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::cr
   self->log_->info("NatNet server {} command port {}, {} (data port {}, group {}), {} bodies, {}-up", n.server_ip,
                    n.command_port, n.unicast ? "unicast" : "multicast", n.data_port, n.multicast_group,
                    self->options_.bodies.size(), self->options_.up_axis == natnet::UpAxis::y ? "Y" : "Z");
+  const auto& t = self->options_.tracking;
+  const auto g = core::steady_state_gains(t.estimator, self->options_.mocap_rate_hz);
+  self->log_->info("pose tracking: noise {} m, velocity filter alpha {:.3f} beta {:.4f} at {} Hz, max speed {} m/s, "
+                   "jump gate {} m, frozen after {} s, new track after {} s",
+                   t.estimator.position_noise_m, g.alpha, g.beta, self->options_.mocap_rate_hz, t.estimator.max_speed_mps,
+                   t.jump_gate_m, t.frozen_body_s, t.estimator.reinit_after_s);
   return self;
 }
 
 MocapBridgeNode::MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client)
-    : options_(std::move(options)), client_(std::move(client)), log_(dds::make_logger("mocap_bridge")) {}
+    : options_(std::move(options)),
+      client_(std::move(client)),
+      log_(dds::make_logger("mocap_bridge")),
+      tracker_(options_.tracking) {}
 
-void MocapBridgeNode::publish(const natnet::FrameOfData& frame) {
+std::string_view MocapBridgeNode::to_string(mocap::FrameVerdict v) {
+  switch (v) {
+    case FrameVerdict::kAccepted: return "accepted";
+    case FrameVerdict::kFrameNumberNotAdvancing: return "frame number does not advance";
+    case FrameVerdict::kTimeNotAdvancing: return "timestamp does not advance";
+  }
+  return "?";
+}
+
+bool MocapBridgeNode::publish(const natnet::FrameOfData& frame, double now_s) {
+  if (const auto v = tracker_.accept_frame(frame.frame_number, frame.timestamp_s, now_s); v != FrameVerdict::kAccepted) {
+    ++frames_stale_;
+    if (limiter_.allow("stale")) {
+      log_->warn("frame {} (t {:.4f} s) dropped: {} ({} so far; frozen or replayed Motive stream?)", frame.frame_number,
+                 frame.timestamp_s, to_string(v), frames_stale_);
+    }
+    return false;
+  }
   const auto extraction = natnet::extract_poses(frame, options_.bodies, options_.up_axis);
   untracked_ += extraction.untracked;
   unmapped_ += extraction.unmapped;
@@ -43,24 +77,50 @@ void MocapBridgeNode::publish(const natnet::FrameOfData& frame) {
   const double rx_wall_s = static_cast<double>(dds::wall_now_ns()) * 1e-9;
   const auto stamp_ns = static_cast<std::int64_t>(std::llround(stamp_wall_s(frame, rx_wall_s) * 1e9));
   for (const auto& pose : extraction.poses) {
+    const core::Vec3 p(pose.position_enu_m.x, pose.position_enu_m.y, pose.position_enu_m.z);
+    const auto& q = pose.orientation_enu;
+    const auto u = tracker_.update_body(pose.vehicle_id, frame.timestamp_s, p, {q.x, q.y, q.z, q.w});
     msg::MocapPose sample;
     sample.id(static_cast<std::uint32_t>(pose.vehicle_id));
     sample.stamp_ns(stamp_ns);
-    sample.position_enu_m().x(pose.position_enu_m.x);
-    sample.position_enu_m().y(pose.position_enu_m.y);
-    sample.position_enu_m().z(pose.position_enu_m.z);
-    sample.orientation().x(pose.orientation_enu.x);
-    sample.orientation().y(pose.orientation_enu.y);
-    sample.orientation().z(pose.orientation_enu.z);
-    sample.orientation().w(pose.orientation_enu.w);
-    sample.tracking_valid(true);
-    sample.velocity_valid(false);
+    sample.position_enu_m().x(p.x());
+    sample.position_enu_m().y(p.y());
+    sample.position_enu_m().z(p.z());
+    sample.orientation().x(q.x);
+    sample.orientation().y(q.y);
+    sample.orientation().z(q.z);
+    sample.orientation().w(q.w);
+    const bool tracked = u.verdict == BodyVerdict::kTracked;
+    sample.tracking_valid(tracked);
+    sample.velocity_valid(tracked);
+    if (tracked) {
+      sample.velocity_enu_mps().x(u.velocity_mps.x());
+      sample.velocity_enu_mps().y(u.velocity_mps.y());
+      sample.velocity_enu_mps().z(u.velocity_mps.z());
+    }
+    if (u.verdict == BodyVerdict::kFrozen) {
+      ++frozen_;
+      if (limiter_.allow("frozen." + std::to_string(pose.vehicle_id))) {
+        log_->warn("vehicle {}: frozen pose (identical for {:.2f} s while frames advance): reported untracked",
+                   pose.vehicle_id, tracker_.params().frozen_body_s);
+      }
+    } else if (u.verdict == BodyVerdict::kJump) {
+      ++jumps_;
+      if (limiter_.allow("jump." + std::to_string(pose.vehicle_id))) {
+        log_->warn("vehicle {}: pose jumped {:.3f} m from its track (gate {:.3f} m): reported untracked ({} so far)",
+                   pose.vehicle_id, u.jump_m, u.gate_m, jumps_);
+      }
+    } else if (u.track_restarted) {
+      log_->warn("vehicle {}: new track at ({:.3f}, {:.3f}, {:.3f}) m after {:.2f} s without an accepted pose",
+                 pose.vehicle_id, p.x(), p.y(), p.z(), tracker_.params().estimator.reinit_after_s);
+    }
     if (pose_writer_.write(sample)) {
       ++poses_published_;
     } else if (limiter_.allow("write")) {
       log_->error("pose write failed for vehicle {}", pose.vehicle_id);
     }
   }
+  return true;
 }
 
 double MocapBridgeNode::stamp_wall_s(const natnet::FrameOfData& frame, double rx_wall_s) {
@@ -88,15 +148,16 @@ void MocapBridgeNode::report(double now_s) {
   }
   const double silence_s = last_frame_s_ ? now_s - *last_frame_s_ : 0.0;
   if (last_frame_s_ && silence_s > options_.stream_timeout_s && !stream_lost_logged_) {
-    log_->warn("no NatNet frame for {:.2f} s: agents will hover, then land", silence_s);
+    log_->warn("no NatNet frame (that advances) for {:.2f} s: agents will hover, then land", silence_s);
     stream_lost_logged_ = true;
   }
   if (now_s - last_stats_s_ >= options_.stats_period_s) {
     last_stats_s_ = now_s;
     const auto& s = client_.decoder().stats();
-    log_->debug("frames {} rejected {} poses {} untracked {} unmapped {} invalid {} foreign datagrams {}",
-                s.frames_accepted, s.rejected_total(), poses_published_, untracked_, unmapped_, invalid_,
-                client_.stats().foreign_datagrams);
+    log_->debug("frames {} rejected {} stale {} poses {} untracked {} frozen {} jumps {} unmapped {} invalid {} "
+                "foreign datagrams {}",
+                s.frames_accepted, s.rejected_total(), frames_stale_, poses_published_, untracked_, frozen_, jumps_,
+                unmapped_, invalid_, client_.stats().foreign_datagrams);
   }
 }
 
@@ -123,16 +184,16 @@ int MocapBridgeNode::run(dds::StopSignal& stop) {
       }
     }
     for (const auto& frame : polled->frames) {
+      if (!publish(frame, now_s)) continue;
       if (stream_lost_logged_) log_->info("NatNet frames are back");
       stream_lost_logged_ = false;
       last_frame_s_ = now_s;
-      publish(frame);
     }
     report(now_s);
   }
   const auto& s = client_.decoder().stats();
-  log_->info("stopped: {} frames, {} rejected, {} poses published", s.frames_accepted, s.rejected_total(),
-             poses_published_);
+  log_->info("stopped: {} frames, {} rejected, {} stale, {} poses published, {} frozen, {} jumps", s.frames_accepted,
+             s.rejected_total(), frames_stale_, poses_published_, frozen_, jumps_);
   return 0;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writer;
 // each tracked, mapped rigid body of a frame becomes one MocapPose sample in ENU (z up) with the
-// vehicle id from the body map. Untracked bodies publish nothing, so the agents' pose deadline
-// and their hover/land failsafe take over. Rejected packets and lost streams are logged once
+// vehicle id from the body map and the PoseTracker's velocity (velocity_valid). Frames that do not
+// advance are dropped (a frozen stream goes silent); a frozen or jumping body is published with
+// tracking_valid false; bodies Motive reports untracked publish nothing. Either way the agents'
+// pose timeout and their hover/land failsafe take over. Rejected packets and lost streams are logged once
 // per period with their reason. Runs on the caller's thread until the StopSignal fires.
 // Stamps: Motive's frame timestamp mapped to this host's wall clock by the smallest offset seen
 // (receipt time - frame time, allowed to creep up 1 ms/s for clock drift), so frames that the
@@ -14,6 +16,7 @@
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
 #include "flock/natnet/body_map.hpp"
+#include "flock/mocap/pose_tracker.hpp"
 #include "flock/natnet/natnet_client.hpp"
 
 #include <spdlog/logger.h>
@@ -31,6 +34,7 @@ struct MocapBridgeOptions {
   double mocap_rate_hz = 120.0;         ///< pose deadline = 3 mocap periods
   double stream_timeout_s = 0.5;        ///< warn when no frame arrives for this long
   double stats_period_s = 10.0;         ///< log the counters this often (debug)
+  PoseTrackerParams tracking;           ///< frame advance, frozen bodies, jump gate, velocity filter
 };
 
 class MocapBridgeNode {
@@ -41,7 +45,9 @@ class MocapBridgeNode {
 
  private:
   MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client);
-  void publish(const natnet::FrameOfData& frame);
+  /// False: the frame was refused (it does not advance); nothing published.
+  bool publish(const natnet::FrameOfData& frame, double now_s);
+  static std::string_view to_string(FrameVerdict v);
   [[nodiscard]] double stamp_wall_s(const natnet::FrameOfData& frame, double rx_wall_s);
   void report(double now_s);
 
@@ -55,6 +61,10 @@ class MocapBridgeNode {
   std::uint64_t untracked_ = 0;
   std::uint64_t unmapped_ = 0;
   std::uint64_t invalid_ = 0;
+  std::uint64_t frames_stale_ = 0;
+  std::uint64_t frozen_ = 0;
+  std::uint64_t jumps_ = 0;
+  PoseTracker tracker_;
   std::uint64_t foreign_reported_ = 0;
   std::optional<double> last_frame_s_;
   double last_stats_s_ = 0.0;

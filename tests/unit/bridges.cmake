@@ -38,3 +38,8 @@ target_link_libraries(flock_test_bridges_loopback PRIVATE
 target_compile_definitions(flock_test_bridges_loopback PRIVATE
   FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}")
 gtest_discover_tests(flock_test_bridges_loopback PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+
+# The mocap bridge's pose tracking (frame advance, frozen bodies, jump gate, velocity): pure.
+add_executable(flock_test_mocap_tracking ${_bridges_dir}/pose_tracker_test.cpp)
+target_link_libraries(flock_test_mocap_tracking PRIVATE flock::mocap_tracking GTest::gtest_main)
+gtest_discover_tests(flock_test_mocap_tracking PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
