@@ -14,7 +14,6 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
-constexpr double kVelocityFilter = 0.5;  ///< weight of a new finite-difference velocity
 }  // namespace
 
 AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance)
@@ -136,11 +135,10 @@ void AgentNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::S
     const double stamp_s = static_cast<double>(p.stamp_ns()) * 1e-9;
     if (p.velocity_valid()) {
       velocity_est_mps_ = dds::to_vec(p.velocity_enu_mps());
-    } else if (prev_pose_ && stamp_s > prev_pose_->first) {
-      const core::Vec3 v = (pos - prev_pose_->second) / (stamp_s - prev_pose_->first);
-      velocity_est_mps_ = (1.0 - kVelocityFilter) * velocity_est_mps_ + kVelocityFilter * v;
+      velocity_filter_.reset();
+    } else if (velocity_filter_.update(stamp_s, pos)) {
+      velocity_est_mps_ = velocity_filter_.velocity_mps();
     }
-    prev_pose_ = std::make_pair(stamp_s, pos);
     pose_ = p;
     pose_rx_s_ = mono_now_s();
     pose_rx_wall_s_ = wall_s();

@@ -28,12 +28,16 @@ PoseTracker::PoseTracker(const PoseTrackerParams& params) : params_(params) {
 }
 
 FrameVerdict PoseTracker::accept_frame(std::int32_t frame_number, double timestamp_s, double rx_s) {
-  if (last_frame_number_ && rx_s - last_accepted_rx_s_ > params_.stream_restart_s) {
+  const bool advances_on_previous = previous_frame_number_ && frame_number > *previous_frame_number_ &&
+                                    previous_frame_time_s_ && timestamp_s > *previous_frame_time_s_;
+  previous_frame_number_ = frame_number;
+  previous_frame_time_s_ = timestamp_s;
+  if (!std::isfinite(timestamp_s)) return FrameVerdict::kTimeNotAdvancing;
+  if (last_frame_number_ && rx_s - last_accepted_rx_s_ > params_.stream_restart_s && advances_on_previous) {
     last_frame_number_.reset();
     last_frame_time_s_.reset();
     bodies_.clear();
   }
-  if (!std::isfinite(timestamp_s)) return FrameVerdict::kTimeNotAdvancing;
   if (last_frame_number_ && frame_number <= *last_frame_number_) return FrameVerdict::kFrameNumberNotAdvancing;
   if (last_frame_time_s_ && timestamp_s <= *last_frame_time_s_) return FrameVerdict::kTimeNotAdvancing;
   last_frame_number_ = frame_number;

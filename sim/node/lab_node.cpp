@@ -1,6 +1,7 @@
 #include "lab_node.hpp"
 
 #include "flock/common/dds/clock.hpp"
+#include "flock/common/number_parse.hpp"
 
 #include <flock/experiment/experiment.hpp>
 #include <flock/natnet/frame_conversion.hpp>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace flock::simnode {
@@ -65,6 +67,30 @@ void add_lab_options(CLI::App& app, LabOptions& lab) {
       ->capture_default_str();
   app.add_option("--lab-stop-natnet-after-s", lab.stop_natnet_after_s,
                  "Fault injection: stop the NatNet stream this long after every vehicle flies");
+  app.add_option("--lab-pose-noise-m", lab.pose_noise_m, "White noise on each streamed position axis (1 sigma)")
+      ->capture_default_str();
+  app.add_option("--lab-drop-frames", lab.drop_frames, "Fraction of NatNet frames lost at random, [0, 1)")
+      ->capture_default_str();
+  app.add_option("--lab-jitter-s", lab.jitter_s, "Each NatNet frame leaves up to this late (stamped on time)")
+      ->capture_default_str();
+  app.add_option("--lab-freeze-pose", lab.freeze_pose,
+                 "Fault injection ID@T: T s after every vehicle flies, ID's pose freezes (0: Motive re-sends its last frame)");
+  app.add_option("--lab-jump-pose", lab.jump_pose,
+                 "Fault injection ID@T: T s after every vehicle flies, ID's pose jumps --lab-jump-pose-m east");
+  app.add_option("--lab-jump-pose-m", lab.jump_pose_m, "Size of the pose jump")->capture_default_str();
+  app.add_option("--lab-jump-pose-s", lab.jump_pose_s, "How long the pose jump lasts (<= 0: for good)")
+      ->capture_default_str();
+}
+
+std::expected<FaultAt, std::string> parse_fault_at(std::string_view flag, const std::string& text) {
+  const auto at = text.find('@');
+  const auto where = std::string(flag) + " '" + text + "': ";
+  if (at == std::string::npos) return std::unexpected(where + "expected ID@SECONDS");
+  auto id = parse::integer_in(std::string_view(text).substr(0, at), "ID", 0, 254);
+  if (!id) return std::unexpected(where + id.error());
+  auto t_s = parse::double_in(std::string_view(text).substr(at + 1), "SECONDS", 0.0, 1e6);
+  if (!t_s) return std::unexpected(where + t_s.error());
+  return FaultAt{static_cast<int>(*id), *t_s};
 }
 
 LabNode::LabNode(const config::Preset& preset, LabOptions options, double physics_period_s, std::string status_file,
@@ -84,6 +110,33 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
     return std::unexpected(std::string("--lab-natnet-rate-hz must be within (0, 1000]"));
   }
   if (!(o.takeoff_s > 0.0 && o.land_s > 0.0)) return std::unexpected(std::string("takeoff and land times must be > 0"));
+  if (!(o.pose_noise_m >= 0.0 && o.pose_noise_m <= 0.1)) {
+    return std::unexpected("--lab-pose-noise-m must be within [0, 0.1], got " + std::to_string(o.pose_noise_m));
+  }
+  if (!(o.drop_frames >= 0.0 && o.drop_frames < 1.0)) {
+    return std::unexpected("--lab-drop-frames must be within [0, 1), got " + std::to_string(o.drop_frames));
+  }
+  if (!(o.jitter_s >= 0.0 && o.jitter_s <= 0.1)) {
+    return std::unexpected("--lab-jitter-s must be within [0, 0.1], got " + std::to_string(o.jitter_s));
+  }
+  if (!(std::isfinite(o.jump_pose_m) && std::abs(o.jump_pose_m) <= 100.0 && std::isfinite(o.jump_pose_s))) {
+    return std::unexpected("--lab-jump-pose-m must be within [-100, 100] and --lab-jump-pose-s finite, got " +
+                           std::to_string(o.jump_pose_m) + " and " + std::to_string(o.jump_pose_s));
+  }
+  std::optional<FaultAt> freeze;
+  std::optional<FaultAt> jump;
+  if (!o.freeze_pose.empty()) {
+    auto f = parse_fault_at("--lab-freeze-pose", o.freeze_pose);
+    if (!f) return std::unexpected(f.error());
+    if (f->id > vehicles) return std::unexpected("--lab-freeze-pose: no vehicle " + std::to_string(f->id));
+    freeze = *f;
+  }
+  if (!o.jump_pose.empty()) {
+    auto f = parse_fault_at("--lab-jump-pose", o.jump_pose);
+    if (!f) return std::unexpected(f.error());
+    if (f->id < 1 || f->id > vehicles) return std::unexpected("--lab-jump-pose: no vehicle " + std::to_string(f->id));
+    jump = *f;
+  }
   if (auto ok = require_loopback("--lab-natnet-ip", o.natnet_ip); !ok) return std::unexpected(ok.error());
   if (auto ok = require_loopback("--lab-tello-base-ip", o.tello_base_ip); !ok) return std::unexpected(ok.error());
   if (const auto base = udp::parse_ipv4(o.tello_base_ip);
@@ -125,6 +178,9 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
   if (!lab) return std::unexpected("virtual lab: " + lab.error());
 
   std::unique_ptr<LabNode> self(new LabNode(p, o, physics_period_s, std::move(status_file), std::move(*lab)));
+  self->rng_.seed(seed);
+  self->freeze_ = freeze;
+  self->jump_ = jump;
   for (int i = 0; i < vehicles; ++i) {
     auto model = sim::make_vehicle_model(p.vehicle, seed * 1000U + static_cast<unsigned>(i));
     if (!model) return std::unexpected("vehicle model: " + model.error().field + ": " + model.error().message);
@@ -143,6 +199,9 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
                    o.up_axis, o.tello_base_ip, o.tello_port);
   std::string flags = self->lab_.bridge_flags();  // "mocap line\ntello line"
   flags.insert(flags.find('\n'), " --mocap-rate-hz " + std::to_string(static_cast<int>(o.natnet_rate_hz)));
+  if (o.pose_noise_m == 0.0) flags.insert(flags.find('\n'), " --frozen-body-s 0");  // noise-free poses repeat
+  self->log_->info("pose noise {} m, {} % frames dropped, jitter up to {} s", o.pose_noise_m, 100.0 * o.drop_frames,
+                   o.jitter_s);
   self->log_->info("bridges for this lab (add --domain/--swarm/--preset):\n{}", flags);
   return self;
 }
@@ -150,8 +209,8 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
 void LabNode::on_flight_change(Vehicle& v, tello::EmulatedFlight to, double now_s) {
   log_->info("vehicle {}: {} -> {}", v.id, flight_name(v.flight), flight_name(to));
   status_.event(wall_s(), "vehicle " + std::to_string(v.id) + " " + std::string(flight_name(to)));
-  if (natnet_stopped_s_ && to == tello::EmulatedFlight::landing && !v.landing_after_stop_s) {
-    v.landing_after_stop_s = wall_s();
+  if (fault_s_ && to == tello::EmulatedFlight::landing && !v.landing_after_fault_s) {
+    v.landing_after_fault_s = wall_s();
   }
   v.flight = to;
   v.transition_start_s = now_s;
@@ -188,8 +247,8 @@ void LabNode::step(double now_s, double dt_s) {
       case tello::EmulatedFlight::flying: {
         const auto cmd = lab_.commanded_velocity(v.id, v.yaw_enu_rad).value_or(tello::WorldVelocity{});
         const core::Vec3 c(cmd.vx_enu_mps, cmd.vy_enu_mps, cmd.vz_enu_mps);
-        if (natnet_stopped_s_ && !v.hover_after_stop_s && c.norm() == 0.0 && cmd.yaw_rate_enu_rad_s == 0.0) {
-          v.hover_after_stop_s = wall_s();
+        if (fault_s_ && !v.hover_after_fault_s && c.norm() == 0.0 && cmd.yaw_rate_enu_rad_s == 0.0) {
+          v.hover_after_fault_s = wall_s();
         }
         v.model->set_velocity_command(c, now_s - t0_s_);
         v.model->advance(now_s - t0_s_, dt_s);
@@ -202,9 +261,9 @@ void LabNode::step(double now_s, double dt_s) {
       v.rc_changed_t_s = wall_s();
     }
     v.max_speed_mps = std::max(v.max_speed_mps, v.model->velocity_mps().head<2>().norm());
-    if (v.position_at_stop_m) {
-      v.drift_after_stop_m = std::max(
-          v.drift_after_stop_m, (v.model->position_m() - *v.position_at_stop_m).head<2>().norm());
+    if (v.position_at_fault_m) {
+      v.drift_after_fault_m = std::max(
+          v.drift_after_fault_m, (v.model->position_m() - *v.position_at_fault_m).head<2>().norm());
     }
   }
   if (!all_flying_s_ && std::all_of(vehicles_.begin(), vehicles_.end(), [](const Vehicle& v) {
@@ -217,26 +276,88 @@ void LabNode::step(double now_s, double dt_s) {
   if (all_flying_s_ && !natnet_stopped_s_ && options_.stop_natnet_after_s >= 0.0 &&
       now_s - *all_flying_s_ >= options_.stop_natnet_after_s) {
     natnet_stopped_s_ = now_s;
-    log_->warn("fault injection: NatNet stream stopped");
-    status_.event(wall_s(), "natnet stream stopped");
     status_.set("natnet_stopped_t_s", wall_s());
-    for (auto& v : vehicles_) {
-      v.position_at_stop_m = v.model->position_m();
-      v.speed_at_stop_mps = v.model->velocity_mps().head<2>().norm();
+    start_fault(now_s, "natnet stream stopped");
+  }
+  if (all_flying_s_ && freeze_ && !freeze_s_ && now_s - *all_flying_s_ >= freeze_->after_s) {
+    freeze_s_ = now_s;
+    start_fault(now_s, freeze_->id == 0 ? std::string("natnet stream frozen")
+                                        : "vehicle " + std::to_string(freeze_->id) + " pose frozen");
+  }
+  if (all_flying_s_ && jump_ && !jump_s_ && now_s - *all_flying_s_ >= jump_->after_s) {
+    jump_s_ = now_s;
+    start_fault(now_s, "vehicle " + std::to_string(jump_->id) + " pose jumped");
+  }
+  if (all_flying_s_) {
+    double closest_m = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      for (std::size_t j = i + 1; j < vehicles_.size(); ++j) {
+        closest_m = std::min(closest_m, (vehicles_[i].model->position_m() - vehicles_[j].model->position_m()).norm());
+      }
     }
+    min_separation_m_ = std::min(min_separation_m_.value_or(closest_m), closest_m);
+    if (fault_s_) min_separation_after_fault_m_ = std::min(min_separation_after_fault_m_.value_or(closest_m), closest_m);
+  }
+}
+
+void LabNode::start_fault(double now_s, const std::string& what) {
+  log_->warn("fault injection: {}", what);
+  status_.event(wall_s(), what);
+  if (fault_s_) return;
+  fault_s_ = now_s;
+  status_.set("fault_t_s", wall_s());
+  for (auto& v : vehicles_) {
+    v.position_at_fault_m = v.model->position_m();
+    v.speed_at_fault_mps = v.model->velocity_mps().head<2>().norm();
   }
 }
 
 std::expected<void, std::string> LabNode::publish(double now_s) {
   if (natnet_stopped_s_) return {};
+  if (freeze_s_ && freeze_->id == 0) return lab_.resend_last_frame(now_s - t0_s_);
   std::vector<lab::LabVehiclePose> poses;
   poses.reserve(vehicles_.size());
-  for (const auto& v : vehicles_) {
-    const auto& p = v.model->position_m();
-    poses.push_back(lab::LabVehiclePose{v.id, natnet::Vec3d{p.x(), p.y(), p.z()}, yaw_quaternion(v.yaw_enu_rad), true});
+  std::normal_distribution<double> noise(0.0, options_.pose_noise_m);
+  for (auto& v : vehicles_) {
+    core::Vec3 p = v.model->position_m();
+    if (options_.pose_noise_m > 0.0) p += core::Vec3(noise(rng_), noise(rng_), noise(rng_));
+    if (jump_s_ && jump_->id == v.id && (options_.jump_pose_s <= 0.0 || now_s - *jump_s_ < options_.jump_pose_s)) {
+      p.x() += options_.jump_pose_m;
+    }
+    if (freeze_s_ && freeze_->id == v.id) {
+      if (!frozen_position_m_) frozen_position_m_ = std::make_pair(v.streamed_m, v.yaw_enu_rad);
+      p = frozen_position_m_->first;
+    }
+    v.streamed_m = p;
+    const double yaw = freeze_s_ && freeze_->id == v.id ? frozen_position_m_->second : v.yaw_enu_rad;
+    poses.push_back(lab::LabVehiclePose{v.id, natnet::Vec3d{p.x(), p.y(), p.z()}, yaw_quaternion(yaw), true});
+  }
+  if (options_.drop_frames > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < options_.drop_frames) {
+    lab_.skip_frame();
+    ++frames_dropped_;
+    return {};
   }
   ++frames_;
-  return lab_.publish_poses(poses, now_s - t0_s_);
+  const double frame_time_s = now_s - t0_s_;
+  if (options_.jitter_s > 0.0) {
+    const double delay_s = std::uniform_real_distribution<double>(0.0, options_.jitter_s)(rng_);
+    pending_.push_back(PendingFrame{now_s + delay_s, frame_time_s, std::move(poses)});
+    return {};
+  }
+  return lab_.publish_poses(poses, frame_time_s);
+}
+
+void LabNode::send_due_frames(double now_s) {
+  // In order: a frame late by its jitter holds back the ones behind it, as one UDP socket would.
+  std::size_t sent = 0;
+  while (sent < pending_.size() && pending_[sent].send_at_s <= now_s) {
+    const auto& f = pending_[sent];
+    if (auto ok = lab_.publish_poses(f.poses, now_s - t0_s_, f.frame_time_s); !ok) {
+      log_->error("NatNet frame: {}", ok.error());
+    }
+    ++sent;
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(sent));
 }
 
 void LabNode::publish_tello_state() {
@@ -256,6 +377,9 @@ void LabNode::write_status(double now_s) {
   status_.set("mode", std::string("emulate-lab"));
   status_.set("vehicles", static_cast<double>(vehicles_.size()));
   status_.set("natnet_frames", static_cast<double>(frames_));
+  status_.set("natnet_frames_dropped", static_cast<double>(frames_dropped_));
+  if (min_separation_m_) status_.set("min_separation_m", *min_separation_m_);
+  if (min_separation_after_fault_m_) status_.set("min_separation_after_fault_m", *min_separation_after_fault_m_);
   int landed = 0;
   int flying = 0;
   for (const auto& v : vehicles_) {
@@ -277,11 +401,15 @@ void LabNode::write_status(double now_s) {
       status_.set(k + "rc", tello::format_rc(rc));
     }
     if (v.rc_changed_t_s) status_.set(k + "rc_changed_t_s", *v.rc_changed_t_s);
-    if (v.hover_after_stop_s) status_.set(k + "hover_after_stop_t_s", *v.hover_after_stop_s);
-    if (v.landing_after_stop_s) status_.set(k + "landing_after_stop_t_s", *v.landing_after_stop_s);
-    if (v.position_at_stop_m) {
-      status_.set(k + "drift_after_stop_m", v.drift_after_stop_m);
-      status_.set(k + "speed_at_stop_mps", v.speed_at_stop_mps);
+    // "after_stop" (the stream stop) and "after_fault" (any fault) name the same measurements.
+    for (const std::string suffix : {"stop", "fault"}) {
+      if (suffix == "stop" && !natnet_stopped_s_) continue;
+      if (v.hover_after_fault_s) status_.set(k + "hover_after_" + suffix + "_t_s", *v.hover_after_fault_s);
+      if (v.landing_after_fault_s) status_.set(k + "landing_after_" + suffix + "_t_s", *v.landing_after_fault_s);
+      if (v.position_at_fault_m) {
+        status_.set(k + "drift_after_" + suffix + "_m", v.drift_after_fault_m);
+        status_.set(k + "speed_at_" + suffix + "_mps", v.speed_at_fault_mps);
+      }
     }
   }
   status_.set("landed", landed);
@@ -298,7 +426,9 @@ int LabNode::run(dds::StopSignal& stop) {
   double next_status = t0_s_;
   dds::RateLimiter limiter{std::chrono::milliseconds(2000)};
   while (!stop.stopped()) {
-    const double wait_s = std::min(next_step, next_frame) - mono_now_s();
+    double wake_s = std::min(next_step, next_frame);
+    if (!pending_.empty()) wake_s = std::min(wake_s, pending_.front().send_at_s);
+    const double wait_s = wake_s - mono_now_s();
     const int timeout_ms = wait_s > 0 ? static_cast<int>(std::ceil(wait_s * 1e3)) : 0;
     // The lab's clock is the scenario clock: seconds since the sim started.
     if (auto ok = lab_.poll(mono_now_s() - t0_s_, timeout_ms); !ok && limiter.allow("poll")) {
@@ -317,6 +447,7 @@ int LabNode::run(dds::StopSignal& stop) {
       next_frame += frame_period_s;
       if (next_frame < now) next_frame = now + frame_period_s;
     }
+    send_due_frames(now);
     if (now >= next_status) {
       write_status(now);
       next_status = now + 0.5;

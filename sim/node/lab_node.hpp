@@ -8,10 +8,16 @@
 // `takeoff` climbs to the preset's altitude in takeoff_s, `land` descends in land_s, `emergency`
 // drops the vehicle; while flying, the model (ideal or the Tello lag + delay) integrates the
 // velocity the rc in force implies, at physics_period_s. Poses stream at natnet_rate_hz, Tello state
-// at 10 Hz. Fault hook for tests: the NatNet stream stops stop_natnet_after_s after every vehicle
-// first flies. Only loopback addresses (127.0.0.0/8) are accepted, so an emulated lab can never
-// talk to a real network. The status file records every flight transition and, after the stream
-// stop, when each vehicle started hovering (rc 0 0 0 0) and landing.
+// at 10 Hz. Measurement realism (seeded by --seed): white position noise per axis (pose_noise_m,
+// 1 sigma), frames lost at random (drop_frames, the frame number still advances) and send jitter
+// (each frame leaves up to jitter_s late, stamped with its nominal time). Fault hooks for tests,
+// each counted from when every vehicle first flies: the NatNet stream stops (stop_natnet_after_s);
+// a hung Motive re-sends its last frame (freeze_pose "0@T"); one body's pose freezes while frames
+// advance (freeze_pose "ID@T"); one body's pose jumps jump_pose_m east (jump_pose "ID@T", for
+// jump_pose_s, or for good if <= 0). Only loopback addresses (127.0.0.0/8) are accepted, so an
+// emulated lab can never talk to a real network. The status file records every flight transition,
+// the smallest distance between any two vehicles, and after a fault when each vehicle started
+// hovering (rc 0 0 0 0) and landing and how far it drifted.
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/run_shell.hpp"
@@ -24,6 +30,8 @@
 #include <expected>
 #include <memory>
 #include <optional>
+#include <random>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -50,10 +58,24 @@ struct LabOptions {
   double land_s = 2.0;
   double yaw_step_deg = 0.0;           ///< vehicle N faces (N - 1) * yaw_step_deg (ENU, CCW from east)
   double stop_natnet_after_s = -1.0;   ///< < 0: never
+  double pose_noise_m = 0.0;           ///< white noise on each position axis, 1 sigma
+  double drop_frames = 0.0;            ///< fraction of frames lost, [0, 1)
+  double jitter_s = 0.0;               ///< each frame is sent up to this late
+  std::string freeze_pose;             ///< "ID@T": ID's pose freezes (0: the whole stream); empty: never
+  std::string jump_pose;               ///< "ID@T": ID's pose jumps jump_pose_m east; empty: never
+  double jump_pose_m = 1.0;
+  double jump_pose_s = 0.0;            ///< how long the jump lasts; <= 0: for good
 };
 
 /// The --emulate-lab flags (all prefixed --lab- except --emulate-lab itself).
 void add_lab_options(CLI::App& app, LabOptions& lab);
+
+/// "ID@SECONDS" (a fault for vehicle ID 0..254, SECONDS after a reference time), the lab fault flags.
+struct FaultAt {
+  int id = 0;
+  double after_s = 0.0;
+};
+[[nodiscard]] std::expected<FaultAt, std::string> parse_fault_at(std::string_view flag, const std::string& text);
 
 class LabNode {
  public:
@@ -70,11 +92,12 @@ class LabNode {
     tello::EmulatedFlight flight = tello::EmulatedFlight::landed;
     double transition_start_s = 0.0;
     double transition_start_z_m = 0.0;
-    std::optional<double> hover_after_stop_s;    ///< first rc 0 0 0 0 while flying after the stream stop
-    std::optional<double> landing_after_stop_s;  ///< first landing after the stream stop
-    std::optional<core::Vec3> position_at_stop_m;
-    double drift_after_stop_m = 0.0;             ///< horizontal distance from where the stream stopped
-    double speed_at_stop_mps = 0.0;
+    std::optional<double> hover_after_fault_s;    ///< first rc 0 0 0 0 while flying after the fault
+    std::optional<double> landing_after_fault_s;  ///< first landing after the fault
+    std::optional<core::Vec3> position_at_fault_m;
+    double drift_after_fault_m = 0.0;             ///< horizontal distance from where the fault began
+    double speed_at_fault_mps = 0.0;
+    core::Vec3 streamed_m = core::Vec3::Zero();   ///< the position in the last frame sent
     tello::RcCommand rc;                          ///< the rc in force at the last step
     std::optional<double> rc_changed_t_s;         ///< wall time the rc in force last changed
     double max_speed_mps = 0.0;
@@ -87,6 +110,13 @@ class LabNode {
   [[nodiscard]] std::expected<void, std::string> publish(double now_s);
   void publish_tello_state();
   void write_status(double now_s);
+  void start_fault(double now_s, const std::string& what);
+  void send_due_frames(double now_s);
+  struct PendingFrame {
+    double send_at_s = 0.0;
+    double frame_time_s = 0.0;
+    std::vector<lab::LabVehiclePose> poses;
+  };
 
   config::Preset preset_;
   LabOptions options_;
@@ -98,7 +128,18 @@ class LabNode {
   double t0_s_ = 0.0;
   std::optional<double> all_flying_s_;
   std::optional<double> natnet_stopped_s_;
+  std::optional<double> fault_s_;
+  std::optional<FaultAt> freeze_;
+  std::optional<FaultAt> jump_;
+  std::optional<double> freeze_s_;
+  std::optional<double> jump_s_;
+  std::optional<std::pair<core::Vec3, double>> frozen_position_m_;  ///< position, yaw (rad) when frozen
+  std::mt19937 rng_;
+  std::vector<PendingFrame> pending_;
   std::uint64_t frames_ = 0;
+  std::uint64_t frames_dropped_ = 0;
+  std::optional<double> min_separation_m_;             ///< any two vehicles, since every vehicle flew
+  std::optional<double> min_separation_after_fault_m_;
 };
 
 }  // namespace flock::simnode

@@ -28,10 +28,11 @@ VirtualLab::VirtualLab(VirtualLabConfig config, natnet::NatNetServer server,
                        std::map<int, tello::TelloEmulatorEndpoint> drones)
     : config_(std::move(config)), server_(std::move(server)), drones_(std::move(drones)) {}
 
-std::expected<void, std::string> VirtualLab::publish_poses(const std::vector<LabVehiclePose>& poses, double now_s) {
+std::expected<void, std::string> VirtualLab::publish_poses(const std::vector<LabVehiclePose>& poses, double now_s,
+                                                          std::optional<double> frame_time_s) {
   natnet::FrameOfData frame;
   frame.frame_number = ++frame_number_;
-  frame.timestamp_s = now_s;
+  frame.timestamp_s = frame_time_s.value_or(now_s);
   for (const auto& p : poses) {
     natnet::RigidBody rb;
     rb.id = p.vehicle_id;
@@ -40,7 +41,13 @@ std::expected<void, std::string> VirtualLab::publish_poses(const std::vector<Lab
     rb.tracking_valid = p.tracked;
     frame.rigid_bodies.push_back(rb);
   }
+  last_frame_ = frame;
   return server_.send_frame(frame, now_s);
+}
+
+std::expected<void, std::string> VirtualLab::resend_last_frame(double now_s) {
+  if (!last_frame_) return {};
+  return server_.send_frame(*last_frame_, now_s);
 }
 
 std::expected<void, std::string> VirtualLab::poll(double now_s, int timeout_ms) {

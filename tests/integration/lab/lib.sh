@@ -54,9 +54,13 @@ tello_args() {
 }
 
 # start_lab [EXTRA SIM FLAGS...]: the whole lab, every vehicle on the floor. Vehicles face
-# different ways (72° apart), so the rc mapping with yaw is in the loop.
+# different ways (72° apart), so the rc mapping with yaw is in the loop. Poses carry Motive-like
+# white noise, LAB_POSE_NOISE_M per axis (default 1 mm, issue 9 item 12's emulation), so the
+# velocity filter and the mocap bridge's frozen-body check see what real Motive data does.
+LAB_POSE_NOISE_M="${LAB_POSE_NOISE_M:-0.001}"
 start_lab() {
   start sim flock-sim "${COMMON[@]}" --vehicles "$VEHICLES" --seed 1 --emulate-lab --lab-unicast \
+    --lab-pose-noise-m "$LAB_POSE_NOISE_M" \
     --lab-natnet-ip 127.0.0.1 --lab-command-port "$NATNET_PORT" --lab-data-port $((NATNET_PORT + 1)) \
     --lab-tello-port "$TELLO_PORT" --lab-state-port "$STATE_PORT" --lab-yaw-step-deg 72 \
     --status-file "$RUN/status/sim.json" "$@"

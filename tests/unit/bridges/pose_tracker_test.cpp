@@ -33,6 +33,17 @@ TEST(PoseTracker, AStreamThatRestartsIsTakenAfterStreamRestartS) {
   EXPECT_EQ(sut.accept_frame(2, 0.02, 0.51), FrameVerdict::kAccepted);              // 0.5 s without a frame
 }
 
+TEST(PoseTracker, AFrameRepeatedForEverIsNeverTakenAsARestart) {
+  PoseTrackerParams p;
+  p.stream_restart_s = 0.5;
+  PoseTracker sut{p};
+  ASSERT_EQ(sut.accept_frame(3040, 26.2, 0.0), FrameVerdict::kAccepted);
+  for (int k = 1; k < 600; ++k) {  // 5 s of a hung Motive at 120 Hz
+    ASSERT_NE(sut.accept_frame(3040, 26.2, k / 120.0), FrameVerdict::kAccepted) << k;
+  }
+  EXPECT_EQ(sut.accept_frame(3041, 26.21, 5.0), FrameVerdict::kAccepted);  // Motive moves on
+}
+
 TEST(PoseTracker, FrozenBodyIsUntrackedUntilItMovesAgain) {
   PoseTrackerParams p;
   p.frozen_body_s = 0.25;

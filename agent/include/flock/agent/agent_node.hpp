@@ -26,6 +26,7 @@
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
+#include <flock/core/velocity_estimator.hpp>
 
 #include <atomic>
 #include <expected>
@@ -108,7 +109,8 @@ class AgentNode {
   std::uint64_t pose_seq_ = 0;
   std::uint64_t stepped_pose_seq_ = 0;
   core::Vec3 velocity_est_mps_ = core::Vec3::Zero();
-  std::optional<std::pair<double, core::Vec3>> prev_pose_;  ///< (stamp s, position) for differencing
+  /// Velocity from poses that carry none (velocity_valid false); the mocap bridge fills it itself.
+  core::VelocityEstimator velocity_filter_{core::VelocityEstimatorParams{}};
   // others
   std::map<std::uint32_t, Other> others_;
   std::optional<double> leader_rx_s_;

@@ -4,8 +4,9 @@
 // arguments: Motive's frame timestamp for the motion, the receipt time for the stream timeout.
 // - Frames must advance: a frame whose frame number or Motive timestamp does not move past the
 //   last accepted frame is refused (a frozen or replayed Motive stream). With no accepted frame
-//   for stream_restart_s (receipt time), the next frame is taken as a new start (Motive
-//   restarted) and every track starts over.
+//   for stream_restart_s (receipt time), a frame that advances on the one received just before
+//   it is taken as a new start (Motive restarted) and every track starts over; a frame repeated
+//   for ever never is.
 // - A body whose position and orientation stay bit-identical for frozen_body_s of Motive time is
 //   frozen (a live solve always jitters): reported untracked until its pose moves again.
 // - Jump gate: a fix farther than jump_gate_m + max_speed_mps * dt (dt: since the body's previous
@@ -76,6 +77,8 @@ class PoseTracker {
   std::optional<std::int32_t> last_frame_number_;
   std::optional<double> last_frame_time_s_;
   double last_accepted_rx_s_ = 0.0;
+  std::optional<std::int32_t> previous_frame_number_;  ///< the frame received before, accepted or not
+  std::optional<double> previous_frame_time_s_;
 };
 
 }  // namespace flock::mocap

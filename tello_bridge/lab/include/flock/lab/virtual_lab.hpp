@@ -38,9 +38,15 @@ class VirtualLab {
  public:
   [[nodiscard]] static std::expected<VirtualLab, std::string> create(const VirtualLabConfig& config);
 
-  /// One NatNet frame holding every vehicle.
+  /// One NatNet frame holding every vehicle, stamped frame_time_s (default now_s); the frame
+  /// number advances by one.
   [[nodiscard]] std::expected<void, std::string> publish_poses(const std::vector<LabVehiclePose>& poses,
-                                                               double now_s);
+                                                               double now_s,
+                                                               std::optional<double> frame_time_s = std::nullopt);
+  /// Fault emulation: a frame lost on the way (the frame number advances, nothing is sent).
+  void skip_frame() { ++frame_number_; }
+  /// Fault emulation: a hung Motive re-sending its last frame (same number, time and poses).
+  [[nodiscard]] std::expected<void, std::string> resend_last_frame(double now_s);
   /// Serves NatNet commands and every Tello endpoint; waits at most timeout_ms in total.
   [[nodiscard]] std::expected<void, std::string> poll(double now_s, int timeout_ms);
 
@@ -63,6 +69,7 @@ class VirtualLab {
   natnet::NatNetServer server_;
   std::map<int, tello::TelloEmulatorEndpoint> drones_;
   std::int32_t frame_number_ = 0;
+  std::optional<natnet::FrameOfData> last_frame_;
 };
 
 }  // namespace flock::lab
