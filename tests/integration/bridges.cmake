@@ -3,7 +3,7 @@
 if(TARGET flock-mocap-bridge AND TARGET flock-tello-bridge)
   set(FLOCK_NATNET_TESTDATA_DIR "${PROJECT_SOURCE_DIR}/tests/data/natnet")
   add_executable(flock_test_bridges_dds ${CMAKE_CURRENT_LIST_DIR}/bridges/bridges_dds_test.cpp)
-  target_link_libraries(flock_test_bridges_dds PRIVATE flock::dds flock::udp GTest::gtest_main)
+  target_link_libraries(flock_test_bridges_dds PRIVATE flock::dds flock::udp flock::natnet GTest::gtest_main)
   target_compile_definitions(flock_test_bridges_dds PRIVATE
     FLOCK_NATNET_TESTDATA_DIR="${FLOCK_NATNET_TESTDATA_DIR}"
     FLOCK_MOCAP_BRIDGE_EXE="$<TARGET_FILE:flock-mocap-bridge>"

@@ -5,6 +5,7 @@
 
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/participant.hpp"
+#include "flock/natnet/parser.hpp"
 #include "flock/udp/udp_socket.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -99,6 +101,27 @@ std::vector<std::string> common_flags() {
   return {"--domain", std::to_string(test_domain()), "--swarm", "bridges-test", "--log-level", "warn"};
 }
 
+// The capture as frame k of a live stream: Motive advances the frame number and the timestamp
+// every frame, and the bridge drops a frame that repeats them (a frozen stream). Both fields are
+// patched in place; the timestamp is found by its bytes, as parsed from the capture.
+std::vector<std::byte> live_frame(const std::vector<std::byte>& capture, const std::vector<std::byte>& server_info,
+                                  int k) {
+  const auto info = natnet::parse_server_info(server_info);
+  EXPECT_TRUE(info.has_value());
+  const auto parsed = natnet::parse_frame_of_data(capture, info->natnet_version);
+  EXPECT_TRUE(parsed.has_value());
+  std::vector<std::byte> out = capture;
+  const std::int32_t number = parsed->frame_number + k;
+  std::memcpy(out.data() + 4, &number, sizeof number);  // after the 4-byte message header
+  const double t = parsed->timestamp_s;
+  const double t_k = t + k / 120.0;
+  const auto* tb = reinterpret_cast<const std::byte*>(&t);
+  const auto at = std::search(out.begin() + 8, out.end(), tb, tb + sizeof t);
+  EXPECT_NE(at, out.end()) << "timestamp not found in the capture";
+  if (at != out.end()) std::memcpy(&*at, &t_k, sizeof t_k);
+  return out;
+}
+
 TEST(BridgesDds, MocapBridgePublishesEnuPosesFromNatNetFrames) {
   auto motive = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
   auto sut_args = std::vector<std::string>{FLOCK_MOCAP_BRIDGE_EXE, "--server-ip", "127.0.0.1", "--local-ip", "127.0.0.1",
@@ -123,13 +146,14 @@ TEST(BridgesDds, MocapBridgePublishesEnuPosesFromNatNetFrames) {
   ASSERT_TRUE(sut.started());
   std::optional<udp::Endpoint> client;
   std::vector<std::byte> buf(2048);
+  int sent = 0;
   const double end = now_s() + 15.0;
   while (now_s() < end) {
     while (auto got = motive.receive(buf, 5).value()) {
       if (std::to_integer<int>(buf[0]) == 0) (void)motive.send_to(server_info, got->from);
       client = got->from;
     }
-    if (client) (void)motive.send_to(frame, *client);
+    if (client) (void)motive.send_to(live_frame(frame, server_info, sent++), *client);
     std::lock_guard lock(mutex);
     if (poses.size() >= 5) break;
   }

@@ -2,8 +2,8 @@
 // 120 Hz on each axis (seeded generator), a vehicle at rest that starts a 0.2 m/s ramp along x:
 // <= 1 cm/s RMS velocity error on each axis on the ramp and <= 50 ms lag. Lag is the mean delay of the velocity step response,
 // integral of (v_true - v_est) dt / 0.2 m/s over the ramp. The agents' old estimator (finite
-// differences averaged with a weight of 0.5, kVelocityFilter) gives about 10 cm/s RMS on the same
-// data, so the RMS check fails for it.
+// differences averaged with a weight of 0.5, kVelocityFilter) gives about 7 cm/s RMS per axis on the
+// same data (checked in a separate script), so the RMS check fails for it.
 #include "flock/core/velocity_estimator.hpp"
 
 #include <gtest/gtest.h>
