@@ -6,6 +6,7 @@
 # summary.json as a flock-swarm run. Thresholds: the paper's flight figures from the issue, and
 # issue 9 item 12: with 1 mm of Motive-like position noise (lib.sh) the flock must form, keep
 # order >= 0.95 after formation and |d_avg - d_t| <= 5 cm.
+LAB_POSE_NOISE_M=0.001  # 1 mm of Motive-like noise per axis (issue 9 item 12)
 source "$(dirname "$0")/lib.sh" "$@"
 DURATION_S="${DURATION_S:-90}"  # the preset's scenario length; formation took 23-34 s of it in the lab
 D_T=0.6381  # the issue's d_t for the experiment preset

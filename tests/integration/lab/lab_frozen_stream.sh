@@ -6,6 +6,7 @@
 # (pose-lost) within pose_timeout_s and LANDING land_after_s later (architecture.md, Failsafes);
 # no vehicle drifts off and no two vehicles come closer than d_min = 0.2 m (the issue's safety
 # distance), the stopped vehicles included. Poses carry 1 mm noise (lib.sh).
+LAB_POSE_NOISE_M=0.001  # 1 mm of Motive-like noise per axis (issue 9 item 12)
 source "$(dirname "$0")/lib.sh" "$@"
 FAULT_AFTER_S=20
 start_lab --lab-freeze-pose "0@$FAULT_AFTER_S"

@@ -5,6 +5,7 @@
 # a spiked velocity: it goes HOLD (pose-lost) within pose_timeout_s and LANDING land_after_s later
 # (architecture.md, Failsafes), drifting no more than the frozen-stream bound. The other four keep
 # flocking, and no two vehicles come closer than d_min = 0.2 m, vehicle 3 included. 1 mm noise.
+LAB_POSE_NOISE_M=0.001  # 1 mm of Motive-like noise per axis (issue 9 item 12)
 source "$(dirname "$0")/lib.sh" "$@"
 FAULT_AFTER_S=20
 JUMPER=3

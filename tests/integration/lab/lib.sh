@@ -45,6 +45,9 @@ mocap_args() {
   local a=(--server-ip 127.0.0.1 --local-ip 127.0.0.1 --command-port "$NATNET_PORT" --unicast --up-axis y
            --mocap-rate-hz 120)
   for i in $(seq 1 "$VEHICLES"); do a+=(--body "$i:$i"); done
+  if python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) == 0 else 1)" "$LAB_POSE_NOISE_M"; then
+    a+=(--frozen-body-s 0)
+  fi
   echo "${a[@]}"
 }
 tello_args() {
@@ -55,9 +58,9 @@ tello_args() {
 
 # start_lab [EXTRA SIM FLAGS...]: the whole lab, every vehicle on the floor. Vehicles face
 # different ways (72° apart), so the rc mapping with yaw is in the loop. Poses carry Motive-like
-# white noise, LAB_POSE_NOISE_M per axis (default 1 mm, issue 9 item 12's emulation), so the
-# velocity filter and the mocap bridge's frozen-body check see what real Motive data does.
-LAB_POSE_NOISE_M="${LAB_POSE_NOISE_M:-0.001}"
+# white noise of LAB_POSE_NOISE_M per axis (a test sets it before sourcing lib.sh; default none).
+# Noise-free poses repeat exactly, so the bridge's frozen-body check is off for them.
+LAB_POSE_NOISE_M="${LAB_POSE_NOISE_M:-0}"
 start_lab() {
   start sim flock-sim "${COMMON[@]}" --vehicles "$VEHICLES" --seed 1 --emulate-lab --lab-unicast \
     --lab-pose-noise-m "$LAB_POSE_NOISE_M" \
