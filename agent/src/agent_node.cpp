@@ -267,7 +267,7 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   if (now_s - pose_rx_s_ > preset_.failsafe.pose_timeout_s) {
     // Pose lost: nothing measures our motion any more, so no velocity is claimed.
     velocity_est_mps_.setZero();
-    prev_pose_.reset();
+    velocity_filter_.reset();
   }
 
   const bool planar = preset_.mrf.dimension == 2;
