@@ -33,7 +33,10 @@ FrameVerdict PoseTracker::accept_frame(std::int32_t frame_number, double timesta
   previous_frame_number_ = frame_number;
   previous_frame_time_s_ = timestamp_s;
   if (!std::isfinite(timestamp_s)) return FrameVerdict::kTimeNotAdvancing;
-  if (last_frame_number_ && rx_s - last_accepted_rx_s_ > params_.stream_restart_s && advances_on_previous) {
+  const bool advances = (!last_frame_number_ || frame_number > *last_frame_number_) &&
+                        (!last_frame_time_s_ || timestamp_s > *last_frame_time_s_);
+  if (!advances && last_frame_number_ && rx_s - last_accepted_rx_s_ > params_.stream_restart_s &&
+      advances_on_previous) {
     last_frame_number_.reset();
     last_frame_time_s_.reset();
     bodies_.clear();

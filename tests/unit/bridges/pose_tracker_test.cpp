@@ -33,6 +33,24 @@ TEST(PoseTracker, AStreamThatRestartsIsTakenAfterStreamRestartS) {
   EXPECT_EQ(sut.accept_frame(2, 0.02, 0.51), FrameVerdict::kAccepted);              // 0.5 s without a frame
 }
 
+TEST(PoseTracker, AStallKeepsTheTracksAndTheirJumpGate) {
+  PoseTrackerParams p;
+  p.frozen_body_s = 0.0;
+  PoseTracker sut{p};
+  int k = 0;
+  for (; k < 120; ++k) {
+    ASSERT_EQ(sut.accept_frame(k, k * kPeriodS, k * kPeriodS), FrameVerdict::kAccepted);
+    ASSERT_EQ(sut.update_body(3, k * kPeriodS, hover(k), kLevel).verdict, BodyVerdict::kTracked);
+  }
+  ASSERT_EQ(sut.update_body(3, k * kPeriodS, hover(k) + core::Vec3(1.0, 0.0, 0.0), kLevel).verdict,
+            BodyVerdict::kJump);
+  ++k;
+  // The bridge stalls for 0.8 s (a loaded host), then gets the next frames: they still advance.
+  ASSERT_EQ(sut.accept_frame(k, k * kPeriodS, k * kPeriodS + 0.8), FrameVerdict::kAccepted);
+  EXPECT_EQ(sut.update_body(3, k * kPeriodS, hover(k) + core::Vec3(1.0, 0.0, 0.0), kLevel).verdict,
+            BodyVerdict::kJump);
+}
+
 TEST(PoseTracker, AFrameRepeatedForEverIsNeverTakenAsARestart) {
   PoseTrackerParams p;
   p.stream_restart_s = 0.5;

@@ -4,9 +4,10 @@
 // arguments: Motive's frame timestamp for the motion, the receipt time for the stream timeout.
 // - Frames must advance: a frame whose frame number or Motive timestamp does not move past the
 //   last accepted frame is refused (a frozen or replayed Motive stream). With no accepted frame
-//   for stream_restart_s (receipt time), a frame that advances on the one received just before
-//   it is taken as a new start (Motive restarted) and every track starts over; a frame repeated
-//   for ever never is.
+//   for stream_restart_s (receipt time), a refused frame that advances on the one received just
+//   before it is taken as a new start (Motive restarted, its numbers went back) and every track
+//   starts over; a frame repeated for ever never is, and a stall (frames that still advance on
+//   the last accepted one) keeps every track and its jump gate.
 // - A body whose position and orientation stay bit-identical for frozen_body_s of Motive time is
 //   frozen (a live solve always jitters): reported untracked until its pose moves again.
 // - Jump gate: a fix farther than jump_gate_m + max_speed_mps * dt (dt: since the body's previous
