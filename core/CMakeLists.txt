@@ -4,6 +4,7 @@ add_library(flock_core STATIC
   src/candidates.cpp
   src/mrf_params.cpp
   src/mrf_controller.cpp
+  src/controller_factory.cpp
   src/vasarhelyi.cpp
   src/olfati_saber.cpp
   src/neighbours.cpp

@@ -11,23 +11,11 @@
 namespace flock::core {
 namespace {
 
-using Arr = Eigen::ArrayXXd;
 using Col = Eigen::ArrayXd;
 
 bool finite(const VehicleState& s) {
   return s.position_m.allFinite() && s.velocity_mps.allFinite() && s.last_input_mps2.allFinite();
 }
-
-/// One follower node of the local clique: its predicted candidate outcomes and its belief Q.
-struct Node {
-  Eigen::MatrixX3d position_m;  // C×3 predicted positions
-  Eigen::MatrixX3d heading;     // C×3 unit predicted velocities (0 rows where |v'| ≈ 0)
-  Col speed_mps;                // |v'| per candidate
-  Col allowed;                  // 1 feasible, 0 refused
-  Col unary;                    // Ψ_acc + Ψ_vel + leader pair
-  Col q;
-  bool braking = false;
-};
 
 }  // namespace
 
@@ -38,8 +26,6 @@ std::expected<MrfController, ParamError> MrfController::create(const MrfParams& 
 
 MrfController::MrfController(const MrfParams& params)
     : params_(params), candidates_(make_candidates(params)) {
-  candidate_norms_.reserve(candidates_.size());
-  for (const auto& c : candidates_) candidate_norms_.push_back(c.norm());
   // Every per-candidate array is padded to a multiple of kPad rows with zero inputs that are never
   // allowed, so Eigen's vector loops run without a scalar tail (the tail's scalar exp dominated).
   constexpr Eigen::Index kPad = 8;
@@ -51,10 +37,10 @@ MrfController::MrfController(const MrfParams& params)
   real_mask_ = Eigen::ArrayXd::Zero(n_c);
   for (Eigen::Index c = 0; c < n_real; ++c) {
     padded_candidates_.row(c) = candidates_[c].transpose();
-    padded_norms_(c) = candidate_norms_[c];
+    padded_norms_(c) = candidates_[c].norm();
     real_mask_(c) = 1.0;
   }
-  input_magnitude_cost_ = (padded_norms_ / params.input_scale).exp();
+  input_magnitude_cost_ = input_magnitude_cost(params, padded_norms_);
   // Offsets between two vehicles' predicted positions that come from the inputs alone:
   // offset(x, y) = t_p²/2 · (u_x − u_y), per axis. They are the same for every pair and step.
   const double half_tp2 = 0.5 * params.horizon_s * params.horizon_s;
@@ -66,210 +52,230 @@ MrfController::MrfController(const MrfParams& params)
   offset_z_m_ = (uz.replicate(1, n_c) - uz.transpose().replicate(n_c, 1)).cast<float>();
 }
 
+Eigen::ArrayXd MrfController::belief(int node) const {
+  return ws_.nodes.at(static_cast<std::size_t>(node)).q.head(static_cast<Eigen::Index>(candidates_.size()));
+}
+
 ControlOutput MrfController::step(const VehicleState& self, std::span<const VehicleState> neighbours,
                                   const std::optional<VehicleState>& leader, double dt_s) const {
-  const MrfParams& p = params_;
-  const int n_c = padded_count_;
-  const int n_real = static_cast<int>(candidates_.size());
   ControlOutput out;
-  out.candidate_count = n_real;
+  out.candidate_count = static_cast<int>(candidates_.size());
+  ws_.node_count = 0;
   if (!finite(self) || !std::isfinite(dt_s) || dt_s <= 0.0) {
     out.valid = false;
     return out;
   }
-
-  const double tp = p.horizon_s;
-  const double half_tp2 = 0.5 * tp * tp;
-  const double min_gap_m = 2.0 * p.collision_radius_m;
-  const bool have_leader = leader.has_value() && finite(*leader);
-  const Vec3 leader_velocity = have_leader ? leader->velocity_mps : Vec3::Zero();
-
-  const Eigen::MatrixX3d& cand = padded_candidates_;
-  const Col& cand_norm = padded_norms_;
-
-  std::vector<const VehicleState*> members{&self};
-  for (const auto& n : neighbours)
-    if (finite(n) && n.id != self.id) members.push_back(&n);
-  const int n_nodes = static_cast<int>(members.size());
-
-  Vec3 leader_pos_pred = Vec3::Zero(), leader_vel_pred = Vec3::Zero();
-  if (have_leader) {
-    const auto pr = predict(leader->position_m, leader->velocity_mps, leader->last_input_mps2, tp);
-    leader_pos_pred = pr.position_m;
-    leader_vel_pred = pr.velocity_mps;
-  }
-
-  std::vector<Node> nodes(n_nodes);
-  for (int a = 0; a < n_nodes; ++a) {
-    const VehicleState& s = *members[a];
-    Node& nd = nodes[a];
-    const Vec3 base_p = s.position_m + tp * s.velocity_mps;
-    nd.position_m = (half_tp2 * cand).rowwise() + base_p.transpose();
-    Eigen::MatrixX3d vel = (tp * cand).rowwise() + s.velocity_mps.transpose();
-    nd.speed_mps = vel.rowwise().norm().array();
-    nd.heading = vel;
-    for (int c = 0; c < n_c; ++c) {
-      if (nd.speed_mps(c) < kTinyNorm) nd.heading.row(c).setZero();
-      else nd.heading.row(c) /= nd.speed_mps(c);
-    }
-    nd.allowed = (nd.speed_mps <= p.max_speed_mps + 1e-12).cast<double>() * real_mask_;
-    if (nd.allowed.sum() == 0.0) {
-      Eigen::Index slowest = 0;
-      nd.speed_mps.head(n_real).minCoeff(&slowest);
-      nd.allowed(slowest) = 1.0;
-      nd.braking = true;
-    }
-    // Unary: Ψ_acc(u, u_last) + Ψ_vel(v', v_l), then the leader pair (Q_leader = 1).
-    const Vec3 u_last = s.last_input_mps2;
-    const double u_last_norm = u_last.norm();
-    Col turn_cos = Col::Ones(n_c);
-    if (u_last_norm >= kTinyNorm) {
-      turn_cos = (cand * (u_last / u_last_norm)).array() / cand_norm.max(kTinyNorm);
-      turn_cos = (cand_norm < kTinyNorm).select(1.0, turn_cos.max(-1.0).min(1.0));
-    }
-    const Col speed_error = (vel.rowwise() - leader_velocity.transpose()).rowwise().norm().array();
-    Col turn_rad(n_c);
-    detail::fast_acos(turn_cos, turn_rad);
-    nd.unary = input_magnitude_cost_ + (turn_rad / p.input_turn_scale_rad).exp() +
-               (speed_error / p.velocity_scale_mps).exp();
-    if (have_leader) {
-      const Col d = (nd.position_m.rowwise() - leader_pos_pred.transpose()).rowwise().norm().array();
-      const Col psi = -p.attraction_gain * (-d / p.attraction_range_m).exp() +
-                      p.repulsion_gain * (-d / p.repulsion_range_m).exp();
-      const double lv = leader_vel_pred.norm();
-      Col cosang = Col::Ones(n_c);
-      if (lv >= kTinyNorm) {
-        cosang = (nd.heading * (leader_vel_pred / lv)).array();
-        for (int c = 0; c < n_c; ++c)
-          if (nd.speed_mps(c) < kTinyNorm) cosang(c) = 1.0;
-      }
-      cosang = cosang.max(-1.0).min(1.0);
-      Col theta(n_c);
-      detail::fast_acos(cosang, theta);
-      nd.unary += (d < min_gap_m).select(Col::Constant(n_c, p.collision_penalty), psi) +
-                  (nd.speed_mps * (tp / p.alignment_scale) * theta).exp();
-    }
+  const LeaderNode leader_node = predict_leader(leader);
+  gather_clique(self, neighbours);
+  for (int a = 0; a < ws_.node_count; ++a) {
+    Node& nd = ws_.nodes[a];
+    predict_candidates(*ws_.members[a], nd);
+    unary_energies(*ws_.members[a], leader_node, nd);
     nd.q = nd.allowed / nd.allowed.sum();
   }
+  pair_energies();
+  mean_field(out);
+  choose(self, dt_s, out);
+  return out;
+}
 
-  // Pair energies, computed once per step. For a < b, fwd(x, y) is node a's energy for its label
-  // x against node b's label y, Ψ_a(d) (or the collision penalty) + Ψ_align(v'_a(x), v'_b(y));
-  // bwd(x, y) is node b's energy for y against x (the same Ψ_a, alignment scaled by |v'_b(y)|).
-  // Built column by column into per-thread buffers, so a step allocates nothing once warm.
-  // Pair energies are kept in single precision: |Ψ| is O(10) and label differences O(1e-2), far
-  // above float resolution, and it doubles the vector width of the exp-heavy loop.
-  using ArrF = Eigen::ArrayXXf;
-  using ColF = Eigen::ArrayXf;
-  thread_local std::vector<ArrF> fwd, bwd;
+MrfController::LeaderNode MrfController::predict_leader(const std::optional<VehicleState>& leader) const {
+  LeaderNode ln;
+  if (!leader.has_value() || !finite(*leader)) return ln;
+  const auto pr = predict(leader->position_m, leader->velocity_mps, leader->last_input_mps2, params_.horizon_s);
+  ln.present = true;
+  ln.velocity_mps = leader->velocity_mps;
+  ln.predicted_position_m = pr.position_m;
+  ln.predicted_velocity_mps = pr.velocity_mps;
+  return ln;
+}
+
+void MrfController::gather_clique(const VehicleState& self, std::span<const VehicleState> neighbours) const {
+  ws_.members.assign(1, &self);
+  for (const auto& n : neighbours)
+    if (finite(n) && n.id != self.id) ws_.members.push_back(&n);
+  ws_.node_count = static_cast<int>(ws_.members.size());
+  if (ws_.nodes.size() < ws_.members.size()) ws_.nodes.resize(ws_.members.size());
+}
+
+/// Predicted outcome of every candidate (p' = p + v·t_p + u·t_p²/2, v' = v + u·t_p) and the
+/// feasibility rule |v'| ≤ v_max; with none feasible, the slowest candidate alone (braking).
+void MrfController::predict_candidates(const VehicleState& s, Node& nd) const {
+  const int n_c = padded_count_;
+  const int n_real = static_cast<int>(candidates_.size());
+  const double tp = params_.horizon_s;
+  const double half_tp2 = 0.5 * tp * tp;
+  const Vec3 base_p = s.position_m + tp * s.velocity_mps;
+  nd.position_m = (half_tp2 * padded_candidates_).rowwise() + base_p.transpose();
+  nd.velocity_mps = (tp * padded_candidates_).rowwise() + s.velocity_mps.transpose();
+  nd.speed_mps = nd.velocity_mps.rowwise().norm().array();
+  nd.heading = nd.velocity_mps;
+  for (int c = 0; c < n_c; ++c) {
+    if (nd.speed_mps(c) < kTinyNorm) nd.heading.row(c).setZero();
+    else nd.heading.row(c) /= nd.speed_mps(c);
+  }
+  nd.allowed = (nd.speed_mps <= params_.max_speed_mps + 1e-12).cast<double>() * real_mask_;
+  nd.braking = false;
+  if (nd.allowed.sum() == 0.0) {
+    Eigen::Index slowest = 0;
+    nd.speed_mps.head(n_real).minCoeff(&slowest);
+    nd.allowed(slowest) = 1.0;
+    nd.braking = true;
+  }
+}
+
+/// Unary energy per candidate: Ψ_acc(u, u_last) + Ψ_vel(v', v_l), plus the leader pair
+/// Ψ_a (or the collision penalty) + Ψ_align(v', v_l') against its single label (Q_leader = 1).
+void MrfController::unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const {
+  const MrfParams& p = params_;
+  const int n_c = padded_count_;
+  Workspace& w = ws_;
+  const Vec3 u_last = s.last_input_mps2;
+  const double u_last_norm = u_last.norm();
+  w.turn_cos.setOnes(n_c);
+  if (u_last_norm >= kTinyNorm) {
+    w.turn_cos = (padded_candidates_ * (u_last / u_last_norm)).array() / padded_norms_.max(kTinyNorm);
+    w.turn_cos = (padded_norms_ < kTinyNorm).select(1.0, w.turn_cos.max(-1.0).min(1.0));
+  }
+  w.speed_error_mps = (nd.velocity_mps.rowwise() - leader.velocity_mps.transpose()).rowwise().norm().array();
+  w.turn_rad.resize(n_c);
+  detail::fast_acos(w.turn_cos, w.turn_rad);
+  nd.unary = input_magnitude_cost_ + input_turn_cost(p, w.turn_rad) + velocity_error_cost(p, w.speed_error_mps);
+  if (!leader.present) return;
+  const PairPotential<double> k(p);
+  w.leader_distance_m =
+      (nd.position_m.rowwise() - leader.predicted_position_m.transpose()).rowwise().norm().array();
+  separation_energy(k, w.leader_distance_m, w.leader_separation);
+  const double lv = leader.predicted_velocity_mps.norm();
+  w.leader_cos.setOnes(n_c);
+  if (lv >= kTinyNorm) {
+    w.leader_cos = (nd.heading * (leader.predicted_velocity_mps / lv)).array();
+    for (int c = 0; c < n_c; ++c)
+      if (nd.speed_mps(c) < kTinyNorm) w.leader_cos(c) = 1.0;
+  }
+  w.leader_cos = w.leader_cos.max(-1.0).min(1.0);
+  w.leader_angle_rad.resize(n_c);
+  detail::fast_acos(w.leader_cos, w.leader_angle_rad);
+  nd.unary += w.leader_separation + alignment_from_angle(w.leader_angle_rad, alignment_rate_per_rad(k, nd.speed_mps));
+}
+
+/// Pair energies of every follower pair, computed once per step into the workspace, column by
+/// column free of per-element modulo (a dynamic replicate() once cost more than every exp).
+/// Single precision: |Ψ| is O(10) and label differences O(1e-2), far above float resolution, and
+/// it doubles the vector width of the exp-heavy loop.
+void MrfController::pair_energies() const {
+  const int n_c = padded_count_;
+  const int n_nodes = ws_.node_count;
+  Workspace& w = ws_;
   const int n_pairs = n_nodes * (n_nodes - 1) / 2;
-  if (static_cast<int>(fwd.size()) < n_pairs) {
-    fwd.resize(n_pairs);
-    bwd.resize(n_pairs);
+  if (static_cast<int>(w.fwd.size()) < n_pairs) {
+    w.fwd.resize(n_pairs);
+    w.bwd.resize(n_pairs);
   }
-  auto pair_index = [n_nodes](int a, int b) { return a * n_nodes - a * (a + 1) / 2 + (b - a - 1); };
-  const float align_k = static_cast<float>(tp / p.alignment_scale);
-  const float gain_a = static_cast<float>(p.attraction_gain), gain_r = static_cast<float>(p.repulsion_gain);
-  const float inv_range_a = static_cast<float>(1.0 / p.attraction_range_m);
-  const float inv_range_r = static_cast<float>(1.0 / p.repulsion_range_m);
-  const float gap = static_cast<float>(min_gap_m), penalty = static_cast<float>(p.collision_penalty);
-  thread_local std::vector<Eigen::MatrixX3f> heading_f;
-  thread_local std::vector<ArrF> row_scale, col_scale;  // |v'|·t_p/k_l along rows / columns
-  thread_local std::vector<Eigen::ArrayX<bool>> still;
-  heading_f.resize(n_nodes);
-  row_scale.resize(n_nodes);
-  col_scale.resize(n_nodes);
-  still.resize(n_nodes);
+  if (static_cast<int>(w.heading_f.size()) < n_nodes) {
+    w.heading_f.resize(n_nodes);
+    w.row_rate.resize(n_nodes);
+    w.col_rate.resize(n_nodes);
+    w.still.resize(n_nodes);
+    w.q_f.resize(n_nodes);
+  }
+  const PairPotential<float> k(params_);
   for (int a = 0; a < n_nodes; ++a) {
-    heading_f[a] = nodes[a].heading.cast<float>();
-    const ColF scale = nodes[a].speed_mps.cast<float>() * align_k;
-    // Column by column: a dynamic replicate() indexes with a modulo per element (idiv), which
-    // once cost more than every exp of the step.
-    row_scale[a].resize(n_c, n_c);
-    col_scale[a].resize(n_c, n_c);
+    const Node& nd = w.nodes[a];
+    w.heading_f[a] = nd.heading.cast<float>();
+    const Eigen::ArrayXf rate = alignment_rate_per_rad(k, nd.speed_mps.cast<float>());
+    w.row_rate[a].resize(n_c, n_c);
+    w.col_rate[a].resize(n_c, n_c);
     for (int y = 0; y < n_c; ++y) {
-      row_scale[a].col(y) = scale;
-      col_scale[a].col(y).setConstant(scale(y));
+      w.row_rate[a].col(y) = rate;
+      w.col_rate[a].col(y).setConstant(rate(y));
     }
-    still[a] = nodes[a].speed_mps < kTinyNorm;
+    w.still[a] = nd.speed_mps < kTinyNorm;
+    w.q_f[a] = nd.q.cast<float>().matrix();
   }
-  thread_local ArrF dist, psi, cosang, theta;
   for (int a = 0; a < n_nodes; ++a) {
     for (int b = a + 1; b < n_nodes; ++b) {
-      ArrF& F = fwd[pair_index(a, b)];
-      ArrF& B = bwd[pair_index(a, b)];
       const Eigen::Vector3f dc =
-          (nodes[a].position_m.row(0) - nodes[b].position_m.row(0)).transpose().cast<float>();
-      if (p.dimension == 3)
-        dist = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() +
-                (offset_z_m_ + dc.z()).square()).sqrt();
+          (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose().cast<float>();
+      if (params_.dimension == 3)
+        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() +
+                    (offset_z_m_ + dc.z()).square()).sqrt();
       else
-        dist = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() + dc.z() * dc.z()).sqrt();
-      psi = gain_r * (-dist * inv_range_r).exp() - gain_a * (-dist * inv_range_a).exp();
-      psi += detail::step_below(dist, gap) * (penalty - psi);
-      cosang.matrix().noalias() = heading_f[a].lazyProduct(heading_f[b].transpose());
+        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() + dc.z() * dc.z()).sqrt();
+      separation_energy(k, w.dist_m, w.separation);
+      w.cosang.matrix().noalias() = w.heading_f[a].lazyProduct(w.heading_f[b].transpose());
       for (int c = 0; c < n_c; ++c) {
-        if (still[a](c)) cosang.row(c).setOnes();
-        if (still[b](c)) cosang.col(c).setOnes();
+        if (w.still[a](c)) w.cosang.row(c).setOnes();
+        if (w.still[b](c)) w.cosang.col(c).setOnes();
       }
-      detail::fast_acos(cosang, theta);  // clamps |cos| ≤ 1 itself
-      F = psi + (theta * row_scale[a]).exp();
-      B = psi + (theta * col_scale[b]).exp();
+      detail::fast_acos(w.cosang, w.angle_rad);  // clamps |cos| ≤ 1 itself
+      w.fwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.row_rate[a]);
+      w.bwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.col_rate[b]);
     }
   }
-  std::vector<Eigen::VectorXf> q_f(n_nodes);
-  for (int a = 0; a < n_nodes; ++a) q_f[a] = nodes[a].q.cast<float>().matrix();
-  Eigen::VectorXf partial(n_c);
-  auto add_pair_energies = [&](int a, Col& energy) {
-    for (int b = 0; b < n_nodes; ++b) {
-      if (b == a) continue;
-      if (a < b) partial.noalias() = fwd[pair_index(a, b)].matrix() * q_f[b];
-      else partial.noalias() = bwd[pair_index(b, a)].matrix().transpose() * q_f[b];
-      energy += partial.array().cast<double>();
-    }
-  };
+}
 
-  // Mean-field sweeps (sequential), log domain: subtract the minimum allowed energy before exp.
-  Col energy(n_c);
+/// energy += Σ_{b≠a} Σ_y Q_b(y)·pair_ab(x, y) for every label x of node a.
+void MrfController::add_pair_energies(int a, Eigen::ArrayXd& energy) const {
+  Workspace& w = ws_;
+  for (int b = 0; b < w.node_count; ++b) {
+    if (b == a) continue;
+    if (a < b) w.partial.noalias() = w.fwd[pair_index(a, b)].matrix() * w.q_f[b];
+    else w.partial.noalias() = w.bwd[pair_index(b, a)].matrix().transpose() * w.q_f[b];
+    energy += w.partial.array().cast<double>();
+  }
+}
+
+/// Sequential mean-field sweeps in the log domain (the minimum allowed energy subtracted before
+/// exp) until max |ΔQ| < ε or the iteration cap.
+void MrfController::mean_field(ControlOutput& out) const {
+  const int n_c = padded_count_;
+  Workspace& w = ws_;
   out.converged = false;
-  for (int it = 1; it <= p.max_iterations; ++it) {
+  for (int it = 1; it <= params_.max_iterations; ++it) {
     double max_change = 0.0;
-    for (int a = 0; a < n_nodes; ++a) {
-      energy = nodes[a].unary;
-      add_pair_energies(a, energy);
+    for (int a = 0; a < w.node_count; ++a) {
+      Node& nd = w.nodes[a];
+      w.energy = nd.unary;
+      add_pair_energies(a, w.energy);
       double e_min = std::numeric_limits<double>::infinity();
       for (int c = 0; c < n_c; ++c)
-        if (nodes[a].allowed(c) > 0.0) e_min = std::min(e_min, energy(c));
-      Col q_new = nodes[a].allowed * (-(energy - e_min)).exp();
-      q_new /= q_new.sum();
-      max_change = std::max(max_change, (q_new - nodes[a].q).abs().maxCoeff());
-      nodes[a].q = q_new;
-      q_f[a] = q_new.cast<float>().matrix();
+        if (nd.allowed(c) > 0.0) e_min = std::min(e_min, w.energy(c));
+      w.q_new = nd.allowed * (-(w.energy - e_min)).exp();
+      w.q_new /= w.q_new.sum();
+      max_change = std::max(max_change, (w.q_new - nd.q).abs().maxCoeff());
+      nd.q = w.q_new;
+      w.q_f[a] = w.q_new.cast<float>().matrix();
     }
     out.iterations = it;
-    if (max_change < p.convergence_epsilon) {
+    if (max_change < params_.convergence_epsilon) {
       out.converged = true;
       break;
     }
   }
+}
 
-  // Final energies of self for the diagnostics and the choice.
-  energy = nodes[0].unary;
-  add_pair_energies(0, energy);
-  // argmax Q_self; candidates are ordered by |u| (zero first), so the first label within a
-  // relative 1e-12 of the best is the tie-break "smaller |u|, then lower index".
-  const Col& q0 = nodes[0].q;
-  const double q_best = q0.maxCoeff();
+/// argmax Q_self; candidates are ordered by |u| (zero first), so the first label within a
+/// relative 1e-12 of the best is the tie-break "smaller |u|, then lower index". Then the
+/// low-pass filter, |u*| ≤ u_max, and v* = v + u*·lead clamped to v_max.
+void MrfController::choose(const VehicleState& self, double dt_s, ControlOutput& out) const {
+  const MrfParams& p = params_;
+  Workspace& w = ws_;
+  const Node& me = w.nodes[0];
+  w.energy = me.unary;
+  add_pair_energies(0, w.energy);
+  const double q_best = me.q.maxCoeff();
   int chosen = 0;
-  for (int c = 0; c < n_c; ++c) {
-    if (nodes[0].allowed(c) > 0.0 && q0(c) >= q_best * (1.0 - 1e-12)) {
+  for (int c = 0; c < padded_count_; ++c) {
+    if (me.allowed(c) > 0.0 && me.q(c) >= q_best * (1.0 - 1e-12)) {
       chosen = c;
       break;
     }
   }
   out.chosen_index = chosen;
-  out.chosen_energy = energy(chosen);
-  out.braking = nodes[0].braking;
-  out.feasible_count = static_cast<int>(nodes[0].allowed.sum());
+  out.chosen_energy = w.energy(chosen);
+  out.braking = me.braking;
+  out.feasible_count = static_cast<int>(me.allowed.sum());
 
   Vec3 u_star = (1.0 - p.smoothing) * self.last_input_mps2 + p.smoothing * candidates_[chosen];
   const double u_norm = u_star.norm();
@@ -280,7 +286,6 @@ ControlOutput MrfController::step(const VehicleState& self, std::span<const Vehi
   if (v_norm > p.max_speed_mps) v_cmd *= p.max_speed_mps / v_norm;
   out.input_mps2 = u_star;
   out.velocity_cmd_mps = v_cmd;
-  return out;
 }
 
 }  // namespace flock::core

@@ -1,5 +1,7 @@
 // One controller step for the paper's 2-D case (k = 3 + leader, 31 candidates) and a 3-D case
 // with 131 candidates; plus the in-process runner's speed against real time.
+#include "mrf_cliques.hpp"
+
 #include "flock/core/mrf_controller.hpp"
 #include "flock/core/vasarhelyi.hpp"
 #include "flock/experiment/experiment.hpp"
@@ -7,44 +9,12 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
-#include <optional>
-#include <vector>
 
 namespace {
 
-using flock::core::Vec3;
-using flock::core::VehicleState;
-
-struct Clique {
-  VehicleState self;
-  std::vector<VehicleState> neighbours;
-  std::optional<VehicleState> leader;
-};
-
-/// A follower inside a loose flock: neighbours 0.5–0.9 m away, everybody near 0.2 m/s.
-Clique make_clique(int dimension) {
-  auto v = [](int id, double x, double y, double z, double vx, double vy) {
-    VehicleState s;
-    s.id = id;
-    s.position_m = Vec3(x, y, z);
-    s.velocity_mps = Vec3(vx, vy, 0.0);
-    s.last_input_mps2 = Vec3(0.05, -0.02, 0.0);
-    return s;
-  };
-  const double dz = dimension == 3 ? 0.2 : 0.0;
-  Clique c;
-  c.self = v(2, 0.0, 0.0, 1.0, 0.18, 0.02);
-  c.neighbours = {v(3, 0.6, 0.1, 1.0 + dz, 0.2, 0.0), v(4, -0.2, 0.7, 1.0 - dz, 0.19, 0.03),
-                  v(5, 0.3, -0.8, 1.0, 0.21, -0.01)};
-  VehicleState leader = v(1, 0.9, 0.5, 1.0, 0.2, 0.0);
-  leader.role = flock::core::Role::kLeader;
-  c.leader = leader;
-  return c;
-}
-
 void run_mrf(benchmark::State& state, flock::core::MrfParams params) {
   auto sut = flock::core::MrfController::create(params).value();
-  const Clique c = make_clique(params.dimension);
+  const auto c = flock::bench::make_clique(params.dimension);
   double iterations = 0;
   for (auto _ : state) {
     auto out = sut.step(c.self, c.neighbours, c.leader, params.period_s);
@@ -55,26 +25,15 @@ void run_mrf(benchmark::State& state, flock::core::MrfParams params) {
   state.counters["iterations"] = iterations / static_cast<double>(state.iterations());
 }
 
-void BM_MrfStep2D(benchmark::State& state) {
-  flock::core::MrfParams p;
-  p.horizon_s = 0.5;  // paper-tuned; the literal 0.15 s does the same work per step
-  run_mrf(state, p);
-}
+void BM_MrfStep2D(benchmark::State& state) { run_mrf(state, flock::bench::params_2d()); }
 BENCHMARK(BM_MrfStep2D)->Unit(benchmark::kMicrosecond);
 
-void BM_MrfStep3D(benchmark::State& state) {
-  flock::core::MrfParams p;
-  p.dimension = 3;
-  p.horizon_s = 0.5;
-  p.direction_count = 8;
-  p.elevation_count = 3;
-  run_mrf(state, p);
-}
+void BM_MrfStep3D(benchmark::State& state) { run_mrf(state, flock::bench::params_3d()); }
 BENCHMARK(BM_MrfStep3D)->Unit(benchmark::kMicrosecond);
 
 void BM_VasarhelyiStep(benchmark::State& state) {
   auto sut = flock::core::VasarhelyiController::create({}).value();
-  const Clique c = make_clique(2);
+  const auto c = flock::bench::make_clique(2);
   for (auto _ : state) benchmark::DoNotOptimize(sut.step(c.self, c.neighbours, c.leader, 0.05));
 }
 BENCHMARK(BM_VasarhelyiStep)->Unit(benchmark::kMicrosecond);

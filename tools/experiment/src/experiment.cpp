@@ -1,10 +1,8 @@
 #include "flock/experiment/experiment.hpp"
 
+#include "flock/core/controller_factory.hpp"
 #include "flock/core/leader_path.hpp"
-#include "flock/core/mrf_controller.hpp"
 #include "flock/core/neighbours.hpp"
-#include "flock/core/olfati_saber.hpp"
-#include "flock/core/vasarhelyi.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
 #include <chrono>
@@ -19,22 +17,11 @@ constexpr double kLeaderTrackingGain_per_s = 1.0;
 
 std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(const config::Preset& preset,
                                                                                const std::string& name) {
-  if (name == "mrf") {
-    auto c = core::MrfController::create(preset.mrf);
-    if (!c) return std::unexpected("mrf: " + c.error().message);
-    return std::make_unique<core::MrfController>(std::move(*c));
-  }
-  if (name == "vasarhelyi") {
-    auto c = core::VasarhelyiController::create(preset.vasarhelyi);
-    if (!c) return std::unexpected("vasarhelyi: " + c.error().message);
-    return std::make_unique<core::VasarhelyiController>(std::move(*c));
-  }
-  if (name == "olfati-saber") {
-    auto c = core::OlfatiSaberController::create(preset.olfati);
-    if (!c) return std::unexpected("olfati: " + c.error().message);
-    return std::make_unique<core::OlfatiSaberController>(std::move(*c));
-  }
-  return std::unexpected("unknown controller '" + name + "' (expected mrf, vasarhelyi or olfati-saber)");
+  const auto kind = core::parse_controller_kind(name);
+  if (!kind) return std::unexpected(kind.error());
+  auto c = core::make_controller(*kind, {preset.mrf, preset.vasarhelyi, preset.olfati});
+  if (!c) return std::unexpected(c.error().message);
+  return std::move(*c);
 }
 
 std::expected<std::vector<core::Vec3>, std::string> start_positions(const config::Preset& preset, unsigned seed) {
