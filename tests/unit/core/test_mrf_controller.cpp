@@ -1,6 +1,7 @@
 // MrfController behaviour: feasibility, braking, screening sign, convergence, smoothing and
 // clamping, validation. Expected values are worked out by hand in each test's comment.
 #include "flock/core/mrf_controller.hpp"
+#include "flock/core/potentials.hpp"
 
 #include <gtest/gtest.h>
 
@@ -163,6 +164,94 @@ TEST(MrfController, AloneAtRestKeepsStill) {
   const auto out = sut.step(at(2, Vec3::Zero()), {}, std::nullopt, 0.05);
   EXPECT_EQ(out.chosen_index, 0);
   EXPECT_EQ(out.velocity_cmd_mps, Vec3::Zero());
+}
+
+// chosen_energy is the chosen label's mean-field energy: Ψ_acc + Ψ_vel (v_l the leader's current
+// velocity) + the leader pair against its own prediction (Q = 1) + Σ over follower neighbours of
+// Q_b(y)·(Ψ_a or penalty + Ψ_align). The sums below use potentials.hpp's scalar functions on the
+// Euler predictions p' = p + v·t_p + u·t_p²/2, v' = v + u·t_p; the pair tables are single
+// precision and the angles a polynomial acos (2e-8 rad), hence the tolerances.
+struct Predicted {
+  Vec3 position_m, velocity_mps;
+};
+Predicted predicted(const VehicleState& s, const Vec3& u, double tp) {
+  return {s.position_m + s.velocity_mps * tp + 0.5 * tp * tp * u, s.velocity_mps + tp * u};
+}
+
+double unary_by_hand(const MrfParams& p, const VehicleState& s, const Vec3& u, const VehicleState& leader) {
+  const Predicted me = predicted(s, u, p.horizon_s);
+  const Predicted ld = predicted(leader, leader.last_input_mps2, p.horizon_s);
+  return input_cost(p, u, s.last_input_mps2) + velocity_cost(p, me.velocity_mps, leader.velocity_mps) +
+         separation_energy(p, (me.position_m - ld.position_m).norm()) +
+         alignment(p, me.velocity_mps, ld.velocity_mps);
+}
+
+VehicleState moving_leader() {
+  VehicleState leader = at(1, Vec3(0.9, 0.5, 0), Vec3(0.2, 0.03, 0), Vec3(0.02, 0.05, 0));
+  leader.role = Role::kLeader;
+  return leader;
+}
+
+TEST(MrfChosenEnergy, AFollowerWithOnlyTheLeaderSumsItsFourPotentials) {
+  MrfParams p;
+  p.horizon_s = 0.5;
+  const auto sut = make(p);
+  const VehicleState self = at(2, Vec3::Zero(), Vec3(0.1, 0.05, 0), Vec3(0.05, -0.02, 0));
+  const VehicleState leader = moving_leader();
+  const auto out = sut.step(self, {}, leader, p.period_s);
+  ASSERT_TRUE(out.valid);
+  ASSERT_GE(out.chosen_index, 0);
+  const Vec3 u = sut.candidates()[out.chosen_index];
+  EXPECT_GT(u.norm(), 0.0);  // a turn toward the leader: every term of Ψ_acc is at work
+  EXPECT_NEAR(out.chosen_energy, unary_by_hand(p, self, u, leader), 1e-6);
+}
+
+TEST(MrfChosenEnergy, AFollowerNeighbourAddsItsBeliefWeightedPairEnergies) {
+  MrfParams p;
+  p.horizon_s = 0.5;
+  const auto sut = make(p);
+  const VehicleState self = at(2, Vec3::Zero(), Vec3(0.1, 0.05, 0), Vec3(0.05, -0.02, 0));
+  const std::vector<VehicleState> nb{at(3, Vec3(-0.3, 0.45, 0), Vec3(0.15, -0.02, 0), Vec3(-0.03, 0.04, 0))};
+  const VehicleState leader = moving_leader();
+  const auto out = sut.step(self, nb, leader, p.period_s);
+  ASSERT_TRUE(out.valid);
+  ASSERT_EQ(sut.belief_count(), 2);
+  const Eigen::ArrayXd q_nb = sut.belief(1);
+  ASSERT_EQ(q_nb.size(), static_cast<Eigen::Index>(sut.candidates().size()));
+  EXPECT_NEAR(q_nb.sum(), 1.0, 1e-9);
+  EXPECT_NEAR(sut.belief(0).sum(), 1.0, 1e-9);
+  const Vec3 u = sut.candidates()[out.chosen_index];
+  const Predicted me = predicted(self, u, p.horizon_s);
+  double expected = unary_by_hand(p, self, u, leader);
+  for (std::size_t y = 0; y < sut.candidates().size(); ++y) {
+    const Predicted other = predicted(nb[0], sut.candidates()[y], p.horizon_s);
+    expected += q_nb(static_cast<Eigen::Index>(y)) *
+                (separation_energy(p, (me.position_m - other.position_m).norm()) +
+                 alignment(p, me.velocity_mps, other.velocity_mps));
+  }
+  EXPECT_NEAR(out.chosen_energy, expected, 1e-4);
+  // The neighbour's belief is its own mean-field update: Q_b ∝ exp(−E_b), zero where refused.
+  EXPECT_GT(q_nb.maxCoeff(), 1.0 / static_cast<double>(q_nb.size()));
+}
+
+TEST(MrfController, AStepAfterALargerCliqueEqualsAFreshControllersStep) {
+  // The workspace is reused between steps: nothing of a 5-neighbour step may leak into the next.
+  MrfParams p;
+  p.horizon_s = 0.5;
+  auto reused = make(p);
+  const auto fresh = make(p);
+  const VehicleState self = at(2, Vec3::Zero(), Vec3(0.1, 0.05, 0), Vec3(0.05, -0.02, 0));
+  std::vector<VehicleState> many;
+  for (int i = 0; i < 5; ++i) many.push_back(at(3 + i, Vec3(0.5 * std::cos(i), 0.5 * std::sin(i), 0), Vec3(0.2, 0, 0)));
+  const VehicleState leader = moving_leader();
+  (void)reused.step(self, many, leader, p.period_s);
+  const std::vector<VehicleState> one{many[1]};
+  const auto a = reused.step(self, one, std::nullopt, p.period_s);
+  const auto b = fresh.step(self, one, std::nullopt, p.period_s);
+  EXPECT_EQ(a.chosen_index, b.chosen_index);
+  EXPECT_EQ(a.chosen_energy, b.chosen_energy);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.velocity_cmd_mps, b.velocity_cmd_mps);
 }
 
 // The dead band of the paper's costs (README "Why the experiment's spacing error stays above

@@ -58,6 +58,46 @@ TEST(Potentials, AngleConventionForZeroVectorsAndClamping) {
   EXPECT_NEAR(angle_between_rad(Vec3(1, 1e-17, 0), Vec3(1, 0, 0)), 0.0, 1e-12);  // cos slightly > 1
 }
 
+TEST(Potentials, SeparationEnergyIsPsiAOrThePenaltyBelowTwoCollisionRadii) {
+  const MrfParams sut;  // r_coll = 0.12: 2·r_coll = 0.24 m, penalty 1e4
+  EXPECT_NEAR(separation_energy(sut, 0.5), -4.911400498, 1e-9);
+  EXPECT_DOUBLE_EQ(separation_energy(sut, 0.2), 1.0e4);
+  EXPECT_DOUBLE_EQ(separation_energy(sut, 0.0), 1.0e4);
+  // −8·e^(−0.25/1.5) + 10·e^(−0.25/0.2) = −6.771854 + 2.865048
+  EXPECT_NEAR(separation_energy(sut, 0.25), -3.906806, 1e-6);
+}
+
+// The MRF step evaluates the same templates on arrays: double for the unary terms, float for the
+// pair tables. Their elements must be the hand values above (floats within float rounding).
+TEST(Potentials, ArrayFormsGiveTheHandValuesInDoubleAndFloat) {
+  const MrfParams p;
+  const Eigen::ArrayXd d_m = (Eigen::ArrayXd(4) << 0.5, 0.2, 0.25, 0.0).finished();
+  Eigen::ArrayXd sep_d;
+  separation_energy(PairPotential<double>(p), d_m, sep_d);
+  Eigen::ArrayXf sep_f;
+  const Eigen::ArrayXf d_f = d_m.cast<float>();
+  separation_energy(PairPotential<float>(p), d_f, sep_f);
+  const double hand[] = {-4.911400498, 1.0e4, -3.906806, 1.0e4};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(sep_d(i), hand[i], 1e-6) << "double, d = " << d_m(i);
+    EXPECT_NEAR(sep_f(i), hand[i], 1e-4 * std::max(1.0, std::abs(hand[i]))) << "float, d = " << d_m(i);
+  }
+  // Ψ_align at |v| = 0.2 m/s, Δθ = π/2, t_p = 0.15, k_l = 4: exp(0.03·π/2 / 4) = 1.0118506414
+  const PairPotential<float> kf(p);
+  const Eigen::ArrayXf speed = Eigen::ArrayXf::Constant(3, 0.2f);
+  const Eigen::ArrayXf angle = Eigen::ArrayXf::Constant(3, static_cast<float>(kPi / 2));
+  const Eigen::ArrayXf align = alignment_from_angle(angle, alignment_rate_per_rad(kf, speed));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(align(i), 1.0118506414, 1e-6);
+  // Ψ_acc terms and Ψ_vel elementwise: e^(0.14/7) = 1.0202013400, e^((π/2)/15) = 1.1104, e^(0.1/2)
+  const Eigen::ArrayXd one = Eigen::ArrayXd::Ones(2);
+  const Eigen::ArrayXd mag = input_magnitude_cost(p, 0.14 * one);
+  const Eigen::ArrayXd turn = input_turn_cost(p, kPi / 2 * one);
+  const Eigen::ArrayXd vel = velocity_error_cost(p, 0.1 * one);
+  EXPECT_NEAR(mag(1), 1.0202013400, 1e-9);
+  EXPECT_NEAR(mag(1) + turn(1), 2.1306007230, 1e-9);
+  EXPECT_NEAR(vel(1), 1.0512710964, 1e-9);
+}
+
 TEST(Candidates, PaperSetHas31InputsWithZeroFirst) {
   const MrfParams p;  // u_max 0.7, Δu 0.14, n_a 6
   const auto sut = make_candidates(p);
