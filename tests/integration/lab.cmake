@@ -10,6 +10,7 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
     lab_tello_restart:133:90
     lab_frozen_stream:134:120
     lab_pose_jump:135:120
+    lab_frozen_body:136:120
   )
   foreach(entry ${FLOCK_LAB_IT_TESTS})
     string(REPLACE ":" ";" parts ${entry})

@@ -164,3 +164,41 @@ if cp.has_section("failsafe") and cp.has_option("failsafe", key): fs[key] = floa
 print(fs[key])
 PY
 }
+
+# one_vehicle_fault J FAULT_FLAG BRIDGE_LOG_LINE WHAT DETECT_S: vehicle J's pose goes bad 20 s
+# after every vehicle flies (sim flag FAULT_FLAG J@20 plus any further sim flags); the bridge must
+# report the body untracked within DETECT_S (its log has BRIDGE_LOG_LINE), so J's agent hovers
+# (HOLD, pose-lost) within DETECT_S + pose_timeout_s and lands land_after_s later, drifting <= 0.4 m, while the others fly on and never
+# start landing; no vehicle flies faster than 0.5 m/s and no two, J included, come within 0.2 m.
+one_vehicle_fault() {
+  local J="$1" flag="$2" logline="$3" what="$4" detect_s="$5"
+  shift 5
+  local FAULT_AFTER_S=20
+  start_lab "$flag" "$J@$FAULT_AFTER_S" "$@"
+  takeoff
+  ctl start --wait-s 3
+  wait_for "'fault_t_s' in sim" $((FAULT_AFTER_S + 10)) "vehicle $J's pose $what"
+  wait_for "sim.get('vehicle_${J}_flight') == 'landed'" 10 "vehicle $J landed"
+  sleep 5  # the others fly on
+  local PT LA SLACK=0.2
+  PT=$(failsafe pose_timeout_s)
+  LA=$(failsafe land_after_s)
+  local OTHERS="[i for i in range(1, $VEHICLES + 1) if i != $J]"
+  local NAME="('leader' if i == 1 else 'agent-%d' % i)"
+  check "'vehicle $J: $logline' in log('mocap-bridge')" "flock-mocap-bridge reported vehicle $J untracked ($logline)"
+  check "'FLOCKING -> HOLD (pose-lost)' in events('agent-$J')" "vehicle $J's agent hovered (HOLD, pose-lost)"
+  check "'HOLD -> LANDING (pose-lost)' in events('agent-$J')" "… and then landed (LANDING, pose-lost)"
+  check "sim['vehicle_${J}_hover_after_fault_t_s'] - sim['fault_t_s'] <= $detect_s + $PT + $SLACK" \
+        "vehicle $J's Tello hovers (rc 0 0 0 0) within $detect_s s + pose_timeout_s of the fault"
+  check "abs(sim['vehicle_${J}_landing_after_fault_t_s'] - sim['fault_t_s'] - ($detect_s + $PT + $LA)) <= $SLACK" \
+        "vehicle $J's Tello starts landing $detect_s s + pose_timeout_s + land_after_s after the fault"
+  check "sim['vehicle_${J}_drift_after_fault_m'] <= 0.4" "vehicle $J drifted no more than 0.4 m after the fault"
+  check "sim['min_separation_after_fault_m'] >= 0.2" "no two vehicles came closer than 0.2 m (every vehicle counted)"
+  check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $OTHERS)" "the other vehicles still fly"
+  # A loaded machine stalls every pose for > pose_timeout_s now and then (a short HOLD for all at
+  # once), so "unaffected" means: none of the others ever started landing.
+  check "not any('LANDING' in e for i in $OTHERS for e in events($NAME))" "… and none of them ever started landing"
+  check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.5 for i in range(1, $VEHICLES + 1))" \
+        "no vehicle ever flew faster than 0.5 m/s (v_max 0.35 m/s plus the Tello model's overshoot)"
+  py "'MEASURED (vehicle $J pose $what): min separation after the fault %.3f m, vehicle $J drift %.3f m' % (sim['min_separation_after_fault_m'], sim['vehicle_${J}_drift_after_fault_m'])"
+}
