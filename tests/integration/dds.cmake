@@ -4,7 +4,7 @@
 set(FLOCK_DDS_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/dds)
 set(FLOCK_DDS_IT_TESTS
   swarm_forms:200
-  kill_agent:200
+  kill_agent:180
   leader_restart:180
   pose_loss:140
   estop:140

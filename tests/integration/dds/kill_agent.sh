@@ -9,7 +9,7 @@ DOM=$((102 + DOMAIN_SHIFT))
 "$BIN/flock-ctl" echo pose --domain "$DOM" --swarm it-kill --duration 150 > "$WORK/pose.txt" 2>"$WORK/echo.err" &
 PIDS+=($!)
 ECHO=$!
-"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 55 --out "$WORK/run" --domain "$DOM" \
+"$BIN/flock-swarm" --vehicles 7 --preset paper-tuned --duration 45 --out "$WORK/run" --domain "$DOM" \
   --swarm it-kill --no-plot --log-level info --fault 28:kill:4 > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
 kill "$ECHO" 2>/dev/null || true
 wait "$ECHO" 2>/dev/null || true
@@ -32,6 +32,4 @@ check 'sum(1 for t, d, a, b in pose_pairs() if 4 in (a, b) and t > sup["start_wa
       "vehicle 4 was airborne after the kill (sim poses)"
 check 'min(d for t, d, a, b in pose_pairs() if t > sup["start_wall_s"]) >= 0.24' \
       "every airborne pair >= 0.24 m apart, vehicle 4 included (sim poses)"
-# A hovering airframe in the cliques pulls the flock out of alignment while it is up (order
-# ~0.65-0.95 until it lands, docs/failsafes.md); the flock re-forms after it is down.
-check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 45]) >= 0.9' "order over the last 10 s >= 0.9"
+check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 35]) >= 0.9' "order over the last 10 s >= 0.9"
