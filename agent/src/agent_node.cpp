@@ -343,6 +343,15 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
     }
     for (const auto& [id, o] : others_) {
       if (have || o.state.role() != msg::ROLE_LEADER) continue;
+      have = true;
+      // A lost leader near us is already in as an obstacle (role follower): it becomes the
+      // stationary leader of the hold, at its pose.
+      const auto obstacle = std::find_if(others.begin(), others.end(),
+                                         [&](const core::VehicleState& n) { return n.id == static_cast<int>(id); });
+      if (obstacle != others.end()) {
+        obstacle->role = core::Role::kLeader;
+        continue;
+      }
       core::VehicleState n = dds::to_core(o.state, planar);
       n.velocity_mps.setZero();
       n.last_input_mps2.setZero();

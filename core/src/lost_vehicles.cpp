@@ -15,6 +15,7 @@ std::optional<VehicleState> clique_member(const OtherVehicle& other, const Vec3&
   if (known_on_ground(other)) return std::nullopt;
   VehicleState obstacle = other.last_state;
   if (other.latest_pose_position_m) obstacle.position_m = *other.latest_pose_position_m;
+  obstacle.role = Role::kFollower;  // an obstacle leads nowhere: no velocity reference
   obstacle.velocity_mps.setZero();
   obstacle.last_input_mps2.setZero();
   Vec3 self = self_position_m;

@@ -40,6 +40,15 @@ TEST(LostVehicles, LostWithoutPoseIsAStationaryObstacleAtItsLastState) {
   EXPECT_EQ(m->last_input_mps2, Vec3::Zero());
 }
 
+TEST(LostVehicles, LostLeaderIsAnObstacleNotALeader) {
+  OtherVehicle sut = flying(1, {1, 2, 1}, {0.2, 0, 0}, {});
+  sut.last_state.role = Role::kLeader;
+  const auto m = clique_member(sut, kSelf, kRange, false);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->id, 1);
+  EXPECT_EQ(m->role, Role::kFollower);
+}
+
 TEST(LostVehicles, LostWithPoseFollowsThePose) {
   OtherVehicle sut = flying(4, {1, 2, 1}, {0.3, 0, 0}, {});
   sut.latest_pose_position_m = Vec3(1.5, 2, 0.6);  // descending, still airborne

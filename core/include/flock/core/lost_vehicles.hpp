@@ -2,7 +2,8 @@
 // What another vehicle is to the clique once its state stops, and when a leader counts as lost
 // (issue 9, items 2 and 3). A vehicle whose state is lost is still an airframe in the air until it
 // is known to be on the ground: it stays in the clique as a stationary obstacle (zero velocity
-// and input) at its latest known position, which is its latest pose when a pose source still
+// and input, role follower even for a lost leader: it gives no velocity reference) at its latest
+// known position, which is its latest pose when a pose source still
 // publishes one, else the position of its last state. It is known to be on the ground when its
 // last state reported LANDED, or when its latest pose is at most kLandedAltitude_m above the
 // ground (z, ENU, metres). It enters a vehicle's clique only while it is within `obstacle_range_m`
