@@ -17,14 +17,15 @@ DT=0.05  # control period of paper-tuned
 check "'FLOCKING -> HOLD (pose-lost)' in events('leader') and 'HOLD -> LANDING (pose-lost)' in events('leader')" \
       "the leader hovered, then landed"
 check "st('sim')['vehicle_1_landed'] == 1" "the sim saw the leader land"
-# The leader's state after its pose stopped: stamped with its last pose, velocity zero.
-check "[q['stamp_s'] for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED')] != []" \
+# The leader's state after its pose stopped: stamped with its last pose, velocity zero. (States
+# stamped more than 0.5 s before the stop belong to earlier pose-lost blips under load.)
+check "[q['stamp_s'] for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED') and q['stamp_s'] > st('sim')['pose_dropped_t_s'] - 0.5] != []" \
       "the leader's states after the pose loss were echoed"
-check "len({q['stamp_s'] for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED')}) == 1" \
+check "len({q['stamp_s'] for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED') and q['stamp_s'] > st('sim')['pose_dropped_t_s'] - 0.5}) == 1" \
       "every leader state since the pose loss carries one stamp (its last pose's)"
-check "all(q['stamp_s'] <= st('sim')['pose_dropped_t_s'] + 0.002 for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED'))" \
+check "all(q['stamp_s'] <= st('sim')['pose_dropped_t_s'] + 0.002 for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED') and q['stamp_s'] > st('sim')['pose_dropped_t_s'] - 0.5)" \
       "… which is no later than the pose stream's stop"
-check "all(q['v'] == (0.0, 0.0, 0.0) for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED'))" \
+check "all(q['v'] == (0.0, 0.0, 0.0) for q in echoed('state.txt') if q['id'] == 1 and q['mode'] in ('HOLD', 'LANDING', 'LANDED') and q['stamp_s'] > st('sim')['pose_dropped_t_s'] - 0.5)" \
       "the leader's velocity is zero once its pose is lost"
 for i in 2 3 4 5; do
   check "'FLOCKING -> HOLD (leader-lost)' in events('agent-$i')" "agent $i held"
