@@ -16,7 +16,10 @@ wait "$ECHO" 2>/dev/null || true
 KILL_T=28.0
 check 'any(c["name"] == "agent-4" and c["last_exit"] == "signal 9" for c in sup["children"])' "agent 4 was killed"
 check 'sup["unexpected_exits"] == 0' "no other process died"
-check 'all(st("agent-%d" % i)["mode"] == "FLOCKING" for i in (2,3,5,6,7))' "the others still flock"
+# Their mode 1 s before the run's end (the supervisor stops the sim first, so the last status can
+# be a shutdown HOLD (pose-lost)), and no landing.
+check 'all([e for e in st("agent-%d" % i)["events"] if e["t_s"] < sup["start_wall_s"] + 44][-1]["text"].split(" -> ")[1].startswith("FLOCKING") and not any("LANDING" in e for e in events("agent-%d" % i)) for i in (2,3,5,6,7))' \
+      "the others still flock, and none landed"
 check 'all("vehicle 4 lost" in log("agent-%d" % i) and "kept in the clique as an obstacle at its pose" in log("agent-%d" % i) for i in (2,3,5,6,7))' \
       "every agent kept vehicle 4 as an obstacle at its pose"
 check 'all("vehicle 4 is on the ground" in log("agent-%d" % i) for i in (2,3,5,6,7))' "… until it was on the ground"
