@@ -12,6 +12,7 @@ set(FLOCK_DDS_IT_TESTS
   duplicate_id:60
   qos_mismatch:60
   leader_pose_loss:140
+  sample_loss:150
 )
 foreach(entry ${FLOCK_DDS_IT_TESTS})
   string(REPLACE ":" ";" parts ${entry})

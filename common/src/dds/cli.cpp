@@ -17,6 +17,11 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                  "Fast DDS XML profiles file (default: $FLOCK_DDS_PROFILES or config/dds/flock_profiles.xml)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   app.add_option("--preset", o.preset, "Preset name or .conf path (config/presets)")->capture_default_str();
+  app.add_option("--dds-drop-data-percent", o.drop_data_percent,
+                 "Fault injection: drop this % of the DDS data messages sent (needs a UDP-only profile)")
+      ->check(CLI::Range(0, 100));
+  app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
+      ->check(finite_in(0.0, 1.0));
 }
 
 CLI::Validator finite_in(double min, double max) {
@@ -38,6 +43,8 @@ std::expected<ParticipantOptions, std::string> apply_common_options(const Common
   p.profile = o.profile;
   p.profiles_file = o.profiles_file;
   p.node_name = node_name;
+  p.drop_data_percent = o.drop_data_percent;
+  p.state_delay_s = o.state_delay_s;
   return p;
 }
 

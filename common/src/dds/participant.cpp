@@ -9,10 +9,13 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include <flock/msg/flock_msgsTypeObject.h>
 
 #include <cstdlib>
+#include <random>
 #include <set>
 
 #ifndef FLOCK_SOURCE_DDS_PROFILE
@@ -91,6 +94,38 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
                                                            "' in '" + file + "'"});
   }
   pqos.name(options.node_name);
+  if (options.drop_data_percent < 0 || options.drop_data_percent > 100) {
+    return std::unexpected(DdsError{DdsErrc::kProfile, "drop_data_percent " + std::to_string(options.drop_data_percent) +
+                                                           " must be in 0..100"});
+  }
+  if (options.drop_data_percent > 0) {
+    namespace rtps = eprosima::fastdds::rtps;
+    auto& transports = pqos.transport().user_transports;
+    auto udp = transports.size() == 1 ? std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(transports[0])
+                                      : nullptr;
+    if (udp == nullptr || pqos.transport().use_builtin_transports) {
+      return std::unexpected(DdsError{DdsErrc::kProfile, "dropping data messages needs a UDP-only profile (one UDPv4 "
+                                                         "transport, no SHM); '" + options.profile + "' is not"});
+    }
+    auto lossy = std::make_shared<rtps::test_UDPv4TransportDescriptor>();
+    lossy->interfaceWhiteList = udp->interfaceWhiteList;
+    lossy->maxInitialPeersRange = udp->maxInitialPeersRange;
+    lossy->sendBufferSize = udp->sendBufferSize;
+    lossy->receiveBufferSize = udp->receiveBufferSize;
+    // dropDataMessagesPercentage itself is a counter (exactly every k-th DATA message), which aliases
+    // with periodic traffic and starves fixed streams; a Bernoulli draw per DATA message is loss.
+    auto rng = std::make_shared<std::mt19937>(std::random_device{}());
+    auto rng_mutex = std::make_shared<std::mutex>();
+    lossy->drop_data_messages_filter_ = [rng, rng_mutex, p = options.drop_data_percent / 100.0](auto&) {
+      std::lock_guard lock(*rng_mutex);
+      return std::bernoulli_distribution(p)(*rng);
+    };
+    transports = {lossy};
+    log->warn("fault injection: dropping {} % of the DDS data messages this participant sends",
+              options.drop_data_percent);
+  }
+  if (options.state_delay_s > 0)
+    log->warn("fault injection: every 'state' sample is delivered {:.3f} s late", options.state_delay_s);
 
   std::unique_ptr<Participant> self(new Participant(options));
   self->participant_ = factory->create_participant(options.domain_id, pqos);

@@ -25,6 +25,8 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
     a.push_back("--dds-profiles-file");
     a.push_back(c.profiles_file);
   }
+  if (c.drop_data_percent > 0) a.insert(a.end(), {"--dds-drop-data-percent", std::to_string(c.drop_data_percent)});
+  if (c.state_delay_s > 0) a.insert(a.end(), {"--dds-state-delay-s", fmt::format("{}", c.state_delay_s)});
   return a;
 }
 
@@ -74,6 +76,8 @@ std::expected<Fault, std::string> parse_fault(const std::string& text) {
 int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   auto dds_opts = dds::apply_common_options(o.common, "flock-swarm");
   if (!dds_opts) return std::fprintf(stderr, "%s\n", dds_opts.error().c_str()), 2;
+  dds_opts->drop_data_percent = 0;  // injected faults are for the vehicles; the monitor measures them
+  dds_opts->state_delay_s = 0.0;
   auto log = dds::make_logger("swarm");
   auto preset = config::load_preset(o.common.preset);
   if (!preset) return log->error("{}", preset.error().message), 2;

@@ -19,6 +19,8 @@ struct CommonOptions {
   std::string profiles_file;
   std::string log_level = "info";
   std::string preset = "paper-tuned";
+  int drop_data_percent = 0;   ///< fault injection (tests): see ParticipantOptions
+  double state_delay_s = 0.0;  ///< fault injection (tests): see ParticipantOptions
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);

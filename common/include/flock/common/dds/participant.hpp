@@ -26,12 +26,16 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <expected>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace flock::dds {
@@ -44,6 +48,11 @@ struct ParticipantOptions {
   std::string profile = "loopback";  ///< participant profile name in the XML file
   std::string profiles_file;         ///< empty: default_profiles_file()
   std::string node_name = "flock";   ///< participant name, shown by discovery tools
+  /// Fault injection for tests: the sending UDP transport drops this share of RTPS DATA messages
+  /// (Fast DDS's test_UDPv4Transport, dropDataMessagesPercentage). Needs a UDP-only profile.
+  int drop_data_percent = 0;
+  /// Fault injection for tests: every sample read on the 'state' topic reaches its callback this late.
+  double state_delay_s = 0.0;
 };
 
 /// $FLOCK_DDS_PROFILES if set, else the source tree's config/dds/flock_profiles.xml.
@@ -104,13 +113,34 @@ class WriterListener final : public fdds::DataWriterListener {
 template <class Msg>
 class CallbackListener final : public fdds::DataReaderListener {
  public:
-  CallbackListener(ReaderCallbacks<Msg> cb, std::atomic<int>& incompatible_qos)
-      : cb_(std::move(cb)), incompatible_qos_(incompatible_qos) {}
+  /// delay_s > 0: samples reach on_sample that much later, in order, from a thread of this listener.
+  CallbackListener(ReaderCallbacks<Msg> cb, std::atomic<int>& incompatible_qos, double delay_s = 0.0)
+      : cb_(std::move(cb)), incompatible_qos_(incompatible_qos), delay_(delay_s) {
+    if (delay_s > 0.0) delayer_ = std::thread([this] { deliver_delayed(); });
+  }
+  ~CallbackListener() override {
+    if (!delayer_.joinable()) return;
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    delayer_.join();
+  }
   void on_data_available(fdds::DataReader* reader) override {
     Msg sample;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && cb_.on_sample) cb_.on_sample(sample, info);
+      if (!info.valid_data || !cb_.on_sample) continue;
+      if (!delayer_.joinable()) {
+        cb_.on_sample(sample, info);
+        continue;
+      }
+      {
+        std::lock_guard lock(mutex_);
+        queue_.push_back({Clock::now() + std::chrono::duration_cast<Clock::duration>(delay_), sample, info});
+      }
+      wake_.notify_all();
     }
   }
   void on_requested_deadline_missed(fdds::DataReader*,
@@ -128,8 +158,37 @@ class CallbackListener final : public fdds::DataReaderListener {
   }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  struct Delayed {
+    Clock::time_point due;
+    Msg sample;
+    fdds::SampleInfo info;
+  };
+  void deliver_delayed() {
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+      if (queue_.empty()) {
+        wake_.wait(lock);
+        continue;
+      }
+      if (wake_.wait_until(lock, queue_.front().due) != std::cv_status::timeout && Clock::now() < queue_.front().due)
+        continue;
+      Delayed d = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      cb_.on_sample(d.sample, d.info);
+      lock.lock();
+    }
+  }
+
   ReaderCallbacks<Msg> cb_;
   std::atomic<int>& incompatible_qos_;
+  std::chrono::duration<double> delay_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Delayed> queue_;
+  bool stopping_ = false;
+  std::thread delayer_;
 };
 }  // namespace detail
 
@@ -154,7 +213,8 @@ class Participant {
                                                    const EndpointOptions& options = {}) {
     auto topic = topic_for<Msg>();
     if (!topic) return std::unexpected(topic.error());
-    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_);
+    const double delay_s = std::string(TopicTraits<Msg>::kName) == "state" ? options_.state_delay_s : 0.0;
+    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_, delay_s);
     auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get());
     if (!r) return std::unexpected(r.error());
     std::lock_guard lock(mutex_);
