@@ -12,10 +12,10 @@ natnet_seeds="${FLOCK_TESTDATA_DIR:-${repo}/tests/data/natnet}"
 jobs="${FUZZ_BUILD_JOBS:-2}"
 
 cmake --preset fuzz -S "${repo}" >/dev/null
-targets=(fuzz_natnet fuzz_tello_state fuzz_tello_link)
+targets=(fuzz_natnet fuzz_tello_state fuzz_tello_link fuzz_id_parsers)
 available="$(cmake --build "${build}" --target help 2>/dev/null || true)"
 if grep -qw fuzz_config <<<"${available}"; then
-  targets+=(fuzz_config)
+  targets+=(fuzz_config fuzz_mode_machine)
 else
   echo "run-fuzz: fuzz_config is not defined (flock_config missing); skipping it" >&2
 fi
@@ -35,6 +35,8 @@ seed_dirs() {
       ;;
     fuzz_tello_state) echo "${repo}/tests/fuzz/corpus/tello_state" ;;
     fuzz_tello_link) echo "${repo}/tests/fuzz/corpus/tello_link" ;;
+    fuzz_id_parsers) echo "${repo}/tests/fuzz/corpus/id_parsers" ;;
+    fuzz_mode_machine) echo "${repo}/tests/fuzz/corpus/mode_machine" ;;
     fuzz_config)
       local dir="${build}/seeds/config"
       mkdir -p "${dir}"

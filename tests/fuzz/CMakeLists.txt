@@ -1,5 +1,6 @@
 # libFuzzer targets, built only with FLOCK_BUILD_FUZZ=ON (preset `fuzz`, clang, no DDS).
-# One target per parser of outside bytes: NatNet datagrams, Tello state strings, config text.
+# One target per parser of outside bytes: NatNet datagrams, Tello state strings, config text, the
+# --drone/--body ids; plus the Tello link and the agent's mode machine driven by event scripts.
 # Run them with scripts/run-fuzz.sh SECONDS. Seeds: corpus/<target>/ here, plus the real NatNet
 # packets in tests/data/natnet and the shipped presets in config/presets (read at run time).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -58,7 +59,7 @@ if(FLOCK_FUZZ_COMPAT_FLAGS)
     endif()
   endforeach()
 endif()
-foreach(lib flock_natnet flock_tello flock_config)
+foreach(lib flock_natnet flock_tello flock_config flock_parse)
   flock_instrument_for_fuzzing(${lib})
 endforeach()
 
@@ -69,6 +70,13 @@ if(TARGET flock_config)
   flock_add_fuzzer(fuzz_config ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_config.cpp flock::config)
 else()
   message(STATUS "fuzz_config skipped: flock_config is not defined")
+endif()
+
+flock_add_fuzzer(fuzz_id_parsers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_id_parsers.cpp flock::tello flock::natnet flock::parse)
+if(TARGET flock_config)
+  # The mode machine is built from its source here: flock::modes lives in the DDS layer's CMake.
+  flock_add_fuzzer(fuzz_mode_machine ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mode_machine.cpp flock::config)
+  target_sources(fuzz_mode_machine PRIVATE ${PROJECT_SOURCE_DIR}/common/src/dds/mode_machine.cpp)
 endif()
 
 # Other areas may add their own fuzz targets here.

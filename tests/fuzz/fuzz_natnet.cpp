@@ -1,11 +1,15 @@
 // libFuzzer target: one datagram through every NatNet version's FRAMEOFDATA and MODELDEF parser,
 // through the stateful Decoder, and, when a frame parses, through the pose extraction.
-// Invariants checked: nothing parsed can describe more data than the input holds.
+// Invariants checked: nothing parsed can describe more data than the input holds; every pose
+// extracted is finite, unit-quaternion and mapped; the Decoder counts each datagram exactly once
+// and, with a version override, agrees with parse_frame_of_data on that version.
 
 #include "flock/natnet/body_map.hpp"
 #include "flock/natnet/parser.hpp"
 
 #include <array>
+#include <cmath>
+#include <variant>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -45,6 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(frame->other_markers_m.size() * 12 <= size);
       const auto poses = flock::natnet::extract_poses(*frame, body_map(), flock::natnet::UpAxis::y);
       check(poses.poses.size() + poses.untracked + poses.unmapped + poses.invalid == frame->rigid_bodies.size());
+      for (const auto& p : poses.poses) {
+        check(p.vehicle_id == p.rigid_body_id + 1);
+        check(std::isfinite(p.position_enu_m.x) && std::isfinite(p.position_enu_m.y) &&
+              std::isfinite(p.position_enu_m.z));
+      }
     }
     const auto lax = flock::natnet::parse_frame_of_data(bytes, version, {.check_section_sizes = false});
     if (frame) check(lax.has_value());
@@ -52,8 +61,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   (void)flock::natnet::parse_server_info(bytes);
   flock::natnet::Decoder decoder;
-  (void)decoder.decode(bytes);
-  (void)decoder.decode(bytes);
-  check(decoder.stats().rejected_total() <= 2);
+  int ok = 0;
+  for (int i = 0; i < 2; ++i) ok += decoder.decode(bytes).has_value() ? 1 : 0;
+  const auto& st = decoder.stats();
+  check(st.rejected_total() == static_cast<std::uint64_t>(2 - ok));
+  check(st.frames_accepted + st.server_infos_accepted + st.model_defs_accepted + st.other_messages ==
+        static_cast<std::uint64_t>(ok));
+  for (const auto& version : kVersions) {
+    flock::natnet::Decoder pinned(version);
+    const auto decoded = pinned.decode(bytes);
+    if (pinned.stats().frames_accepted == 1) check(flock::natnet::parse_frame_of_data(bytes, version).has_value());
+    if (decoded && std::holds_alternative<flock::natnet::FrameOfData>(*decoded))
+      check(pinned.stats().frames_accepted == 1);
+  }
   return 0;
 }

@@ -43,6 +43,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (text.empty()) std::abort();
     }
     (void)link.take_events();
+    // Keep-alive: ready, possibly airborne and not waiting for a reply, the link has sent
+    // something within the last rc_resend_period_s (the Tello auto-lands after 15 s of silence).
+    const bool airborne = link.flight() == flock::tello::FlightState::flying ||
+                          link.flight() == flock::tello::FlightState::unknown;
+    if (link.phase() == flock::tello::LinkPhase::ready && airborne && !link.awaiting_reply()) {
+      if (!link.last_send_s() || now_s - *link.last_send_s() > link.params().rc_resend_period_s + 1e-9) std::abort();
+    }
     const auto& rc = link.current_rc();
     if (rc.a_right_pct < -100 || rc.a_right_pct > 100 || rc.b_forward_pct < -100 || rc.b_forward_pct > 100) {
       std::abort();
