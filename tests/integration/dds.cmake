@@ -27,6 +27,6 @@ endforeach()
 
 # dds_sample_loss (issue 9 item 13: nothing unsafe at 10 % loss) does not hold reliably yet:
 # measured d_min 0.242 m on a quiet machine, 0.200 m with 16 unsafe steps under load (see
-# docs/robustness.md). Disabled until the agent's failsafe covers neighbour-state loss; run it with
-# `ctest -R dds_sample_loss -C any` after clearing DISABLED.
+# docs/robustness.md). Disabled until the agent's failsafe covers neighbour-state loss; delete the
+# next line to run it.
 set_tests_properties(dds_sample_loss PROPERTIES DISABLED TRUE)
