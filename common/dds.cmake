@@ -13,6 +13,7 @@ add_library(flock_dds STATIC
   src/dds/convert.cpp
   src/dds/cli.cpp
   src/dds/status_file.cpp
+  src/dds/mission_gate.cpp
 )
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

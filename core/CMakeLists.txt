@@ -12,6 +12,7 @@ add_library(flock_core STATIC
   src/leader_path.cpp
   src/lost_vehicles.cpp
   src/velocity_estimator.cpp
+  src/jog.cpp
 )
 add_library(flock::core ALIAS flock_core)
 target_include_directories(flock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,6 +3,8 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
+#include <flock/core/jog.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -14,6 +16,8 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
+/// A second writer of our own id silences our velocity commands until it has been quiet this long.
+constexpr double kDuplicateHoldoffS = 1.0;
 }  // namespace
 
 AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance)
@@ -67,7 +71,7 @@ std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOpti
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
-  mission_cb.on_sample = [this](const msg::MissionCommand& m, const auto&) { on_mission(m); };
+  mission_cb.on_sample = [this](const msg::MissionCommand& m, const auto& i) { on_mission(m, i); };
   if (auto r = participant_->make_reader<msg::MissionCommand>(mission_cb); !r) return std::unexpected(r.error());
 
   auto sw = participant_->make_writer<msg::UavState>(dds::with_deadline(deadline_s));
@@ -157,7 +161,15 @@ void AgentNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
   std::lock_guard lock(mutex_);
   if (s.id() == static_cast<std::uint32_t>(options_.id)) {
     if (state_writer_ && info.publication_handle == state_writer_.handle()) return;
+    const bool silent_before = !commanding_locked(now);
+    duplicate_rx_s_ = now;
     if (!duplicate_seen_) duplicate_seen_ = s.id();
+    if (running_ && !silent_before) {
+      log_->error("another writer ({}) publishes the state of vehicle {}: two processes command this vehicle; "
+                  "this one stops commanding it until the other has been quiet for {:.1f} s (its bridge hovers, "
+                  "then lands)", dds::to_string(dds::writer_guid(info)), options_.id, kDuplicateHoldoffS);
+      status_.event(wall_s(), "duplicate id at run time: stopped commanding");
+    }
     rejects_.reject("state", s.id(), {dds::RejectReason::kDuplicateId, "another writer publishes our own id"});
     return;
   }
@@ -191,6 +203,10 @@ void AgentNode::on_state_liveliness(const fdds::LivelinessChangedStatus& s) {
       log_->warn("vehicle {} lost: its state writer's liveliness lease expired", id);
     }
   }
+}
+
+bool AgentNode::commanding_locked(double now_s) const {
+  return !(running_ && duplicate_rx_s_ && now_s - *duplicate_rx_s_ <= kDuplicateHoldoffS);
 }
 
 dds::Freshness AgentNode::freshness(double now_s) const {
@@ -230,7 +246,7 @@ void AgentNode::log_transition(const dds::Transition& t, double now_s) {
   }
 }
 
-void AgentNode::on_mission(const msg::MissionCommand& m) {
+void AgentNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInfo& info) {
   if (auto bad = dds::validate(m, limits_)) {
     rejects_.reject("mission_command", m.target_id(), *bad);
     return;
@@ -239,11 +255,7 @@ void AgentNode::on_mission(const msg::MissionCommand& m) {
   const double now = mono_now_s();
   std::optional<Outgoing> out;
   std::unique_lock lock(mutex_);
-  if (m.stamp_ns() < last_mission_stamp_ns_) {
-    log_->debug("older mission command ignored");
-    return;
-  }
-  last_mission_stamp_ns_ = m.stamp_ns();
+  if (!mission_gate_.admit(m, info, *log_)) return;
   const dds::Mission mission = dds::from_msg(m.kind());
   log_->info("mission {} ({})", dds::to_string(mission), m.target_id() == 0 ? "all" : "this vehicle");
   if (auto t = machine_.on_mission(mission, now, freshness(now))) log_transition(*t, now);
@@ -373,8 +385,11 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   }
   guided_ = guided;
   if (jog_ && machine_.mode() == dds::Mode::kHold && machine_.reason() == dds::Reason::kOperator) {
-    if (now_s < jog_->first) v = jog_->second;
-    else jog_.reset();
+    if (now_s < jog_->first) {
+      v = core::jog_velocity(jog_->second, self, others, preset_.mrf.max_speed_mps, preset_.mrf.desired_distance_m());
+    } else {
+      jog_.reset();
+    }
   }
   if (planar) v.z() = 0.0;
   last_input_mps2_ = u;
@@ -383,7 +398,12 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
 
 void AgentNode::publish(std::optional<Outgoing> out) {
   if (!out) return;
-  command_writer_.write(out->command);
+  bool commanding = true;
+  {
+    std::lock_guard lock(mutex_);
+    commanding = commanding_locked(mono_now_s());
+  }
+  if (commanding) command_writer_.write(out->command);
   state_writer_.write(out->state);
 }
 
@@ -435,6 +455,8 @@ void AgentNode::write_status() {
   int alive = 0;
   for (const auto& [id, o] : others_) alive += (o.alive && !o.dropped) ? 1 : 0;
   status_.set("others_alive", alive);
+  status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
+  status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
   auto median = [](std::vector<double> v) {
     if (v.empty()) return -1.0;
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -448,6 +470,10 @@ void AgentNode::write_status() {
 
 int AgentNode::run(dds::StopSignal& stop) {
   wake_ = &stop;
+  {
+    std::lock_guard lock(mutex_);
+    running_ = true;
+  }
   const double now0 = mono_now_s();
   if (options_.autostart) {
     std::lock_guard lock(mutex_);

@@ -80,7 +80,7 @@ std::expected<std::unique_ptr<SimNode>, std::string> SimNode::create(const dds::
     return std::unexpected(r.error().message);
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
-  mission_cb.on_sample = [raw](const msg::MissionCommand& m, const auto&) { raw->on_mission(m); };
+  mission_cb.on_sample = [raw](const msg::MissionCommand& m, const auto& info) { raw->on_mission(m, info); };
   if (auto r = self->participant_->make_reader<msg::MissionCommand>(mission_cb); !r) {
     return std::unexpected(r.error().message);
   }
@@ -94,8 +94,17 @@ double SimNode::pose_rate_hz() const {
 }
 
 void SimNode::on_command(const msg::VelocityCommand& c) {
+  const double now = mono_now_s();
   if (auto bad = dds::validate(c, limits_)) {
     rejects_.reject("velocity_command", c.id(), *bad);
+    std::lock_guard lock(mutex_);
+    if (c.id() >= 1 && c.id() <= vehicles_.size()) {  // fail closed: that vehicle hovers
+      Vehicle& v = vehicles_[c.id() - 1];
+      v.last_command = msg::VelocityCommand{};
+      v.last_command.id(c.id());
+      v.last_command.mode(msg::MODE_HOLD);
+      v.command_rx_s = now;
+    }
     return;
   }
   std::lock_guard lock(mutex_);
@@ -105,22 +114,28 @@ void SimNode::on_command(const msg::VelocityCommand& c) {
     return;
   }
   Vehicle& v = vehicles_[c.id() - 1];
+  const bool obey_emergency = v.arming.obey_emergency_command(c.mode());
+  if (c.mode() == msg::MODE_EMERGENCY && !obey_emergency) {  // sent before the TAKEOFF took effect
+    ++v.emergency_ignored;
+    return;
+  }
   if (c.mode() == msg::MODE_EMERGENCY && !v.motors_off) {
     log_->warn("vehicle {}: EMERGENCY command, motors off", v.id);
     v.motors_off = true;
   }
   v.last_command = c;
-  v.command_rx_s = mono_now_s();
+  v.command_rx_s = now;
   ++v.commands;
 }
 
-void SimNode::on_mission(const msg::MissionCommand& m) {
+void SimNode::on_mission(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info) {
   if (auto bad = dds::validate(m, limits_)) {
     rejects_.reject("mission_command", m.target_id(), *bad);
     return;
   }
   const double now = mono_now_s();
   std::lock_guard lock(mutex_);
+  if (!mission_gate_.admit(m, info, *log_)) return;
   auto applies = [&](const Vehicle& v) { return m.target_id() == 0 || m.target_id() == static_cast<unsigned>(v.id); };
   switch (m.kind()) {
     case msg::MISSION_EMERGENCY_STOP: {
@@ -144,6 +159,7 @@ void SimNode::on_mission(const msg::MissionCommand& m) {
         core::Vec3 p = v.model->position_m();
         p.z() = preset_.scenario.altitude_m;
         v.model->reset(p, core::Vec3::Zero());
+        v.arming.on_takeoff();
         log_->info("vehicle {}: takeoff", v.id);
       }
       break;
@@ -224,6 +240,9 @@ void SimNode::write_status() {
     status_.set("vehicle_" + std::to_string(v.id) + "_landed", v.landed ? 1.0 : 0.0);
     status_.set("vehicle_" + std::to_string(v.id) + "_motors_off", v.motors_off ? 1.0 : 0.0);
     status_.set("vehicle_" + std::to_string(v.id) + "_commands", static_cast<double>(v.commands));
+    status_.set("vehicle_" + std::to_string(v.id) + "_emergency_ignored", static_cast<double>(v.emergency_ignored));
+    status_.set("vehicle_" + std::to_string(v.id) + "_x_m", v.model->position_m().x());
+    status_.set("vehicle_" + std::to_string(v.id) + "_z_m", v.model->position_m().z());
   }
   status_.set("landed", landed);
   status_.write();

@@ -4,11 +4,14 @@
 // its VehicleStatus at 2 Hz, and applies the latest VelocityCommand of each id. A vehicle with no
 // command for command_timeout_s hovers, and lands after land_after_no_command_s; a command in mode LANDING makes it descend and land; an
 // EMERGENCY_STOP mission (or a command in mode EMERGENCY) stops it at once and drops it to the
-// ground with the motors off. Vehicle 1 starts at the leader path's start point, the others like
+// ground with the motors off. Missions pass MissionGate (EMERGENCY_STOP always; the rest per
+// writer); after a TAKEOFF, EMERGENCY commands still in flight are ignored (ArmingGuard). A velocity
+// command that fails validation (unknown mode, future stamp, NaN, ...) makes its vehicle hover. Vehicle 1 starts at the leader path's start point, the others like
 // the experiment scenario (preset box, minimum spacing, --seed). Fault hook for tests:
 // --drop-pose ID@T stops publishing the pose of ID T seconds after the START mission.
 
 #include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
 #include "flock/common/dds/status_file.hpp"
@@ -60,12 +63,14 @@ class SimNode {
     bool pose_dropped = false;
     bool abandoned = false;
     std::uint64_t commands = 0;
+    std::uint64_t emergency_ignored = 0;  ///< EMERGENCY commands in flight when a TAKEOFF came
     msg::Mode last_mode = msg::MODE_WAITING;
+    dds::ArmingGuard arming;
   };
 
   SimNode(const config::Preset& preset, SimOptions options);
   void on_command(const msg::VelocityCommand& c);
-  void on_mission(const msg::MissionCommand& m);
+  void on_mission(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info);
   void step(double now_s, double dt_s);
   void write_status();
   double pose_rate_hz() const;
@@ -76,6 +81,7 @@ class SimNode {
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;
   dds::StatusFile status_;
+  dds::MissionGate mission_gate_;
   std::mutex mutex_;
   std::vector<Vehicle> vehicles_;
   std::optional<double> start_s_;

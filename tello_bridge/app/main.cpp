@@ -31,8 +31,6 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(flock::dds::finite_in(0.02, 10.0));
   app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")
       ->capture_default_str()->check(flock::dds::finite_in(0.01, 10.0));
-  app.add_option("--mission-max-age-s", options.mission_max_age_s, "Ignore missions stamped longer ago")
-      ->capture_default_str()->check(flock::dds::finite_in(0.01, 600.0));
   CLI11_PARSE(app, argc, argv);
 
   for (const auto& text : drones) {

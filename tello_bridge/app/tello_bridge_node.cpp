@@ -48,11 +48,17 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
     return std::unexpected(r.error().message);
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
-  mission_cb.on_sample = [raw](const msg::MissionCommand& m, const auto&) {
+  mission_cb.on_sample = [raw](const msg::MissionCommand& m, const auto& info) {
+    if (auto bad = dds::validate(m, raw->limits_)) {
+      raw->rejects_->reject("mission_command", m.target_id(), *bad);
+      return;
+    }
     std::lock_guard lock(raw->mutex_);
-    raw->inbox_.emplace_back(m);
+    if (raw->mission_gate_.admit(m, info, *raw->log_)) raw->inbox_.emplace_back(m);
   };
-  if (auto r = self->participant_->make_reader<msg::MissionCommand>(mission_cb); !r) {
+  dds::EndpointOptions no_history;
+  no_history.volatile_durability = true;
+  if (auto r = self->participant_->make_reader<msg::MissionCommand>(mission_cb, no_history); !r) {
     return std::unexpected(r.error().message);
   }
   for (const auto& d : self->options_.driver.drones) {
@@ -71,14 +77,17 @@ TelloBridgeNode::TelloBridgeNode(TelloBridgeOptions options, tello::TelloDriver 
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
 void TelloBridgeNode::apply(const msg::VelocityCommand& c, double now_s) {
-  if (auto bad = dds::validate(c, limits_)) {
-    rejects_->reject("velocity_command", c.id(), *bad);
-    return;
-  }
   const int id = static_cast<int>(c.id());
   const auto v = vehicles_.find(id);
+  if (auto bad = dds::validate(c, limits_)) {
+    rejects_->reject("velocity_command", c.id(), *bad);
+    if (v != vehicles_.end() && !v->second.emergency_latched) driver_.set_rc(id, tello::kRcHover, now_s);  // fail closed
+    return;
+  }
   if (v == vehicles_.end()) return;  // another bridge's vehicle
   ++v->second.commands;
+  const bool obey_emergency = v->second.arming.obey_emergency_command(c.mode());
+  if (c.mode() == msg::MODE_EMERGENCY && !obey_emergency) return;  // sent before the TAKEOFF took effect
   if (c.mode() == msg::MODE_EMERGENCY) {
     if (!v->second.emergency_latched) {
       log_->warn("vehicle {}: EMERGENCY command: motors off", id);
@@ -115,19 +124,8 @@ void TelloBridgeNode::apply(const msg::VelocityCommand& c, double now_s) {
 }
 
 void TelloBridgeNode::apply(const msg::MissionCommand& m, double now_s) {
-  if (auto bad = dds::validate(m, limits_)) {
-    rejects_->reject("mission_command", m.target_id(), *bad);
-    return;
-  }
   const int target = static_cast<int>(m.target_id());
   if (target != 0 && !vehicles_.contains(target)) return;
-  const double age_s = static_cast<double>(dds::wall_now_ns() - m.stamp_ns()) * 1e-9;
-  if (m.stamp_ns() < last_mission_stamp_ns_ || age_s > options_.mission_max_age_s) {
-    log_->info("mission {} ignored: {:.1f} s old or older than the last one applied",
-               static_cast<int>(m.kind()), age_s);
-    return;
-  }
-  last_mission_stamp_ns_ = m.stamp_ns();
   auto each = [&](auto&& f) {
     for (auto& [id, v] : vehicles_) {
       if (target == 0 || id == target) f(id, v);
@@ -138,6 +136,7 @@ void TelloBridgeNode::apply(const msg::MissionCommand& m, double now_s) {
       each([&](int id, Vehicle& v) {
         v.emergency_latched = false;
         v.land_requested = false;
+        v.arming.on_takeoff();
         log_->info("vehicle {}: takeoff", id);
         driver_.request(id, tello::Mission::takeoff, now_s);
       });

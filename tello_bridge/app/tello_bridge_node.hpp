@@ -6,10 +6,14 @@
 // `emergency`; mission TAKEOFF / LAND / EMERGENCY_STOP map one to one. The TelloLink watchdog
 // (hover, then land) covers a silent agent. DDS callbacks only queue samples; the loop on the
 // caller's thread owns the driver. On stop it sends `land` to drones it saw take off. Missions
-// older than the last one applied, or older than mission_max_age_s, are ignored.
+// pass MissionGate in the listener (EMERGENCY_STOP always; the rest ordered per writer; a far
+// future stamp refused); the mission reader is VOLATILE, so a restarted bridge never replays the
+// topic's history (an old TAKEOFF). After a TAKEOFF, EMERGENCY commands still in flight are
+// ignored (ArmingGuard). A velocity command that fails validation makes its drone hover.
 
 #include "flock/common/config.hpp"
 #include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
 #include "flock/common/dds/validation.hpp"
@@ -31,9 +35,6 @@ struct TelloBridgeOptions {
   double link_timeout_s = 2.0;    ///< no reply or state this long: link_ok false
   double status_period_s = 0.5;
   double shutdown_flush_s = 0.3;  ///< time given to the final `land` datagrams on stop
-  /// Missions stamped longer ago than this are ignored: a restarted bridge must not replay the
-  /// reliable topic's history (an old TAKEOFF / LAND). Needs host clocks within this of each other.
-  double mission_max_age_s = 10.0;
 };
 
 class TelloBridgeNode {
@@ -52,6 +53,7 @@ class TelloBridgeNode {
     bool land_requested = false;
     bool emergency_latched = false;
     std::uint32_t commands = 0;
+    dds::ArmingGuard arming;
   };
   using Inbox = std::variant<msg::VelocityCommand, msg::MissionCommand>;
 
@@ -75,7 +77,7 @@ class TelloBridgeNode {
   std::map<std::uint32_t, PoseYaw> yaw_;
   std::map<int, Vehicle> vehicles_;
   double last_status_s_ = 0.0;
-  std::int64_t last_mission_stamp_ns_ = 0;
+  dds::MissionGate mission_gate_;  ///< used under mutex_, in the listener
 };
 
 }  // namespace flock::tellonode

@@ -13,6 +13,8 @@ set(FLOCK_DDS_IT_TESTS
   qos_mismatch:60
   leader_pose_loss:140
   sample_loss:150
+  estop_clock_skew:90
+  arming_and_bad_mode:60
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})

@@ -1,6 +1,6 @@
 # Virtual-lab integration tests: flock-sim --emulate-lab with both bridge executables, the leader
 # and the agents as real processes on loopback (UDP on 127.0.0.0/8, DDS on its own domain per
-# test: 131..136). They load the CPU, so they run serially. Each asserts on the files written.
+# test: 131..136, 109). They load the CPU, so they run serially. Each asserts on the files written.
 # Included from tests/integration/CMakeLists.txt (DDS builds only).
 if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge AND TARGET flock-swarm)
   set(FLOCK_LAB_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/lab)
@@ -11,6 +11,7 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
     lab_frozen_stream:134:120
     lab_pose_jump:135:120
     lab_frozen_body:136:120
+    lab_estop:109:120
   )
   foreach(entry ${FLOCK_LAB_IT_TESTS})
     string(REPLACE ":" ";" parts ${entry})

@@ -8,6 +8,7 @@ add_executable(unit_core
   core/test_number_parse.cpp
   core/test_lost_vehicles.cpp
   core/test_velocity_estimator.cpp
+  core/test_jog.cpp
 )
 target_link_libraries(unit_core PRIVATE flock::core flock::sim_models flock::config flock::runlog
                       flock::experiment GTest::gtest_main)

@@ -208,6 +208,7 @@ std::expected<fdds::DataReader*, DdsError> Participant::create_reader(
     return std::unexpected(DdsError{DdsErrc::kProfile, "no data_reader profile '" + profile + "'"});
   }
   if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
+  if (options.volatile_durability) qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
 
   fdds::TopicDescription* description = topic;
   if (options.content_filter) {

@@ -27,6 +27,15 @@ std::optional<Rejection> check_vec(const msg::Vector3& v, double limit, std::str
   return std::nullopt;
 }
 
+std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, const ValidationLimits& l) {
+  const double ahead_s = static_cast<double>(stamp_ns - now_ns) * 1e-9;
+  if (ahead_s > l.max_future_stamp_s) {
+    return Rejection{RejectReason::kOutOfRange,
+                     fmt::format("stamp {:.3f} s in the future (limit {:.3f} s)", ahead_s, l.max_future_stamp_s)};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string_view to_string(RejectReason r) {
@@ -39,8 +48,9 @@ std::string_view to_string(RejectReason r) {
   return "?";
 }
 
-std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& l) {
+std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& l, std::int64_t now_ns) {
   if (auto r = check_id(s.id(), l)) return r;
+  if (auto r = check_stamp(s.stamp_ns(), now_ns, l)) return r;
   if (auto r = check_vec(s.position_enu_m(), l.max_abs_position_m, "position")) return r;
   const auto& q = s.orientation();
   if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()) || !std::isfinite(q.w())) {
@@ -52,19 +62,27 @@ std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimit
   return std::nullopt;
 }
 
-std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& l) {
+std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& l, std::int64_t now_ns) {
   if (auto r = check_id(s.id(), l)) return r;
+  if (auto r = check_stamp(s.stamp_ns(), now_ns, l)) return r;
   if (auto r = check_vec(s.position_enu_m(), l.max_abs_position_m, "position")) return r;
   if (auto r = check_vec(s.velocity_enu_mps(), l.max_speed_mps, "velocity")) return r;
   if (auto r = check_vec(s.last_input_enu_mps2(), l.max_input_mps2, "last input")) return r;
-  if (s.role() > msg::ROLE_LEADER || s.mode() > msg::MODE_EMERGENCY) {
-    return Rejection{RejectReason::kOutOfRange, "role or mode out of range"};
+  if (static_cast<std::uint32_t>(s.role()) > msg::ROLE_LEADER || static_cast<std::uint32_t>(s.mode()) > msg::MODE_EMERGENCY ||
+      static_cast<std::uint32_t>(s.reason()) > msg::REASON_EMERGENCY_STOP) {
+    return Rejection{RejectReason::kOutOfRange,
+                     fmt::format("role {}, mode {} or reason {} out of range", static_cast<std::uint32_t>(s.role()),
+                                 static_cast<std::uint32_t>(s.mode()), static_cast<std::uint32_t>(s.reason()))};
   }
   return std::nullopt;
 }
 
-std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& l) {
+std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& l, std::int64_t now_ns) {
   if (auto r = check_id(s.id(), l)) return r;
+  if (static_cast<std::uint32_t>(s.mode()) > msg::MODE_EMERGENCY) {
+    return Rejection{RejectReason::kOutOfRange, fmt::format("mode {} unknown", static_cast<std::uint32_t>(s.mode()))};
+  }
+  if (auto r = check_stamp(s.stamp_ns(), now_ns, l)) return r;
   if (auto r = check_vec(s.velocity_enu_mps(), l.max_speed_mps, "velocity command")) return r;
   if (auto r = check_vec(s.input_ff_enu_mps2(), l.max_input_mps2, "input feed-forward")) return r;
   if (!std::isfinite(s.yaw_rate_radps())) return Rejection{RejectReason::kNotFinite, "yaw rate is not finite"};
@@ -75,7 +93,10 @@ std::optional<Rejection> validate(const msg::MissionCommand& s, const Validation
   if (s.target_id() > l.max_id) {
     return Rejection{RejectReason::kBadId, fmt::format("target id {} above {}", s.target_id(), l.max_id)};
   }
-  if (s.kind() > msg::MISSION_JOG) return Rejection{RejectReason::kOutOfRange, "unknown mission kind"};
+  if (static_cast<std::uint32_t>(s.kind()) > msg::MISSION_JOG) {
+    return Rejection{RejectReason::kOutOfRange,
+                     fmt::format("mission kind {} unknown", static_cast<std::uint32_t>(s.kind()))};
+  }
   if (s.kind() == msg::MISSION_JOG) {
     if (auto r = check_vec(s.jog_velocity_enu_mps(), l.max_speed_mps, "jog velocity")) return r;
     if (!std::isfinite(s.jog_duration_s()) || s.jog_duration_s() < 0 || s.jog_duration_s() > 60) {

@@ -75,3 +75,59 @@ TEST(Validation, RejectLogCountsEveryRejection) {
 
 }  // namespace
 }  // namespace flock::dds
+
+namespace flock::dds {
+namespace {
+
+// Issue 9, item 6: every enum is range-checked (a velocity command of unknown mode is not flown)
+// and stamps more than max_future_stamp_s ahead are refused.
+constexpr std::int64_t kNowNs = 1'800'000'000'000'000'000;
+
+msg::VelocityCommand good_command() {
+  msg::VelocityCommand c;
+  c.id(2);
+  c.stamp_ns(kNowNs);
+  c.mode(msg::MODE_FLOCKING);
+  return c;
+}
+
+TEST(Validation, VelocityCommandOfUnknownModeRejected) {
+  auto c = good_command();
+  EXPECT_FALSE(validate(c, ValidationLimits{}, kNowNs).has_value());
+  c.mode(static_cast<msg::Mode>(17));
+  auto r = validate(c, ValidationLimits{}, kNowNs);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kOutOfRange);
+  EXPECT_NE(r->detail.find("17"), std::string::npos) << r->detail;
+}
+
+TEST(Validation, StateOfUnknownReasonOrRoleRejected) {
+  msg::UavState s;
+  s.id(3);
+  s.stamp_ns(kNowNs);
+  s.reason(static_cast<msg::Reason>(9));
+  EXPECT_TRUE(validate(s, ValidationLimits{}, kNowNs).has_value());
+  s.reason(msg::REASON_NONE);
+  s.role(static_cast<msg::Role>(2));
+  EXPECT_TRUE(validate(s, ValidationLimits{}, kNowNs).has_value());
+}
+
+TEST(Validation, FutureStampsRejected) {
+  ValidationLimits l;
+  l.max_future_stamp_s = 1.0;
+  auto c = good_command();
+  c.stamp_ns(kNowNs + 900'000'000);  // 0.9 s ahead: another host's clock, tolerated
+  EXPECT_FALSE(validate(c, l, kNowNs).has_value());
+  c.stamp_ns(kNowNs + 60'000'000'000);  // 60 s ahead
+  ASSERT_TRUE(validate(c, l, kNowNs).has_value());
+  msg::MocapPose p;
+  p.id(2);
+  p.orientation().w(1.0);
+  p.stamp_ns(kNowNs + 60'000'000'000);
+  EXPECT_TRUE(validate(p, l, kNowNs).has_value());
+  p.stamp_ns(kNowNs - 60'000'000'000);  // old is not refused here (freshness is the failsafes' job)
+  EXPECT_FALSE(validate(p, l, kNowNs).has_value());
+}
+
+}  // namespace
+}  // namespace flock::dds

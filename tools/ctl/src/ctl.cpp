@@ -14,6 +14,8 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <tuple>
 #include <thread>
 
 namespace flock::ctl {
@@ -47,6 +49,15 @@ int wait_for_readers(fdds::DataWriter* w, int expect, double max_wait_s, double 
   }
 }
 
+struct MissionArgs {
+  std::uint32_t id = 0;       ///< 0 = all
+  int expect_readers = 0;
+  double wait_s = 3.0;
+  double result_wait_s = 3.0;
+  int expect_vehicles = 0;    ///< id 0: fail unless at least this many vehicles show the result
+  double stamp_offset_s = 0;  ///< tests: stamps as from a host whose clock is this far ahead
+};
+
 struct Ctx {
   dds::CommonOptions common;
   std::unique_ptr<dds::Participant> participant;
@@ -63,27 +74,100 @@ int connect(Ctx& c) {
   return 0;
 }
 
-int send_mission(Ctx& c, dds::Mission kind, std::uint32_t id, int expect, double wait_s, const core::Vec3& jog_v,
-                 double jog_s) {
+/// What a vehicle's state shows once it has applied `kind`; nullopt: nothing to wait for.
+std::optional<std::string> result_of(dds::Mission kind, const msg::UavState& s) {
+  const dds::Mode m = dds::from_msg(s.mode());
+  const dds::Reason r = dds::from_msg(s.reason());
+  switch (kind) {
+    case dds::Mission::kEmergencyStop:
+      return m == dds::Mode::kEmergency ? std::optional<std::string>{} : mode(s.mode());
+    case dds::Mission::kLand:
+      return m == dds::Mode::kLanding || m == dds::Mode::kLanded ? std::optional<std::string>{} : mode(s.mode());
+    case dds::Mission::kHold:
+    case dds::Mission::kJog:
+      return m == dds::Mode::kHold ? std::optional<std::string>{} : mode(s.mode());
+    case dds::Mission::kStart:
+      // Started, possibly held by a failsafe (leader or own pose lost), which the mode machine owns.
+      if (m == dds::Mode::kFlocking || (m == dds::Mode::kHold && (r == dds::Reason::kLeaderLost || r == dds::Reason::kPoseLost))) {
+        return std::nullopt;
+      }
+      return mode(s.mode());
+    case dds::Mission::kTakeoff: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Vec3& jog_v, double jog_s) {
   if (int rc = connect(c)) return rc;
+  std::mutex states_mutex;
+  std::map<std::uint32_t, msg::UavState> states;
+  dds::ReaderCallbacks<msg::UavState> state_cb;
+  state_cb.on_sample = [&](const msg::UavState& s, const auto&) {
+    std::lock_guard lock(states_mutex);
+    states[s.id()] = s;
+  };
+  if (auto r = c.participant->make_reader<msg::UavState>(state_cb); !r) return c.log->error("{}", r.error().message), 1;
   auto w = c.participant->make_writer<msg::MissionCommand>();
   if (!w) return c.log->error("{}", w.error().message), 1;
-  const int readers = wait_for_readers(w->raw(), expect, wait_s);
-  if (readers == 0) c.log->warn("no mission reader matched within {:.1f} s; sending anyway", wait_s);
+  const int readers = wait_for_readers(w->raw(), a.expect_readers, a.wait_s);
+  if (readers == 0) c.log->warn("no mission reader matched within {:.1f} s; sending anyway", a.wait_s);
+  const auto offset_ns = static_cast<std::int64_t>(std::llround(a.stamp_offset_s * 1e9));
   msg::MissionCommand m;
-  m.target_id(id);
+  m.target_id(a.id);
   m.kind(dds::to_msg(kind));
-  m.seq(static_cast<std::uint32_t>(dds::wall_now_ns() / 1000000 & 0x7fffffff));
+  m.seq(1);  // the first (and only) sample of this writer
   m.jog_velocity_enu_mps(dds::to_msg(jog_v));
   m.jog_duration_s(jog_s);
-  m.stamp_ns(dds::wall_now_ns());
+  const std::int64_t sent_ns = dds::wall_now_ns();
+  m.stamp_ns(sent_ns + offset_ns);
   if (!w->write(m)) return c.log->error("write failed"), 1;
   const bool acked = w->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0)) ==
                      ReturnCode_t::RETCODE_OK;
-  std::printf("%s sent to %s; %d reader(s) matched, %s\n", std::string(dds::to_string(kind)).c_str(),
-              id == 0 ? "all" : fmt::format("vehicle {}", id).c_str(), readers,
+  const std::string name = std::string(dds::to_string(kind));
+  std::printf("%s sent to %s at wall %.6f s; %d reader(s) matched, %s\n", name.c_str(),
+              a.id == 0 ? "all" : fmt::format("vehicle {}", a.id).c_str(), static_cast<double>(sent_ns) * 1e-9, readers,
               acked ? "all acknowledged" : "NOT all acknowledged within 3 s");
-  return acked ? 0 : 1;
+  std::fflush(stdout);
+  if (kind == dds::Mission::kTakeoff) return acked ? 0 : 1;
+
+  // Acknowledged is not obeyed: wait until every targeted vehicle's state shows the result.
+  auto pending = [&] {
+    std::lock_guard lock(states_mutex);
+    std::map<std::uint32_t, std::string> out;  // id -> what its state shows instead
+    if (a.id != 0) {
+      const auto it = states.find(a.id);
+      if (it == states.end()) out[a.id] = "no state";
+      else if (auto bad = result_of(kind, it->second)) out[a.id] = *bad;
+      return std::make_pair(out, std::size_t{1});
+    }
+    for (const auto& [id, s] : states) {
+      if (auto bad = result_of(kind, s)) out[id] = *bad;
+    }
+    return std::make_pair(out, states.size());
+  };
+  const auto t0 = Clock::now();
+  auto [left, targeted] = pending();
+  while ((!left.empty() || (a.id == 0 && static_cast<int>(targeted) < a.expect_vehicles)) &&
+         std::chrono::duration<double>(Clock::now() - t0).count() < a.result_wait_s) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::tie(left, targeted) = pending();
+  }
+  const double took_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  bool ok = left.empty() && targeted > 0;
+  if (a.id == 0 && static_cast<int>(targeted) < a.expect_vehicles) {
+    ok = false;
+    std::printf("only %zu of the %d expected vehicles seen\n", targeted, a.expect_vehicles);
+  }
+  if (ok) {
+    std::printf("%zu of %zu vehicle(s) show %s (%.2f s)\n", targeted, targeted, name.c_str(), took_s);
+  } else {
+    std::string names;
+    for (const auto& [id, shows] : left) names += fmt::format("{}vehicle {} ({})", names.empty() ? "" : ", ", id, shows);
+    if (targeted == 0) names = "no vehicle state seen";
+    std::printf("NOT applied within %.1f s: %zu of %zu vehicle(s) do not show %s: %s\n", a.result_wait_s, left.size(),
+                targeted, name.c_str(), names.c_str());
+  }
+  return ok && acked ? 0 : 1;
 }
 
 template <class Msg>
@@ -177,8 +261,23 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
       sent += w->write(s) ? 1 : 0;
       std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
     }
+  } else if (topic == "velocity_command") {
+    auto w = c.participant->make_writer<msg::VelocityCommand>(kOfferedDeadline);
+    if (!w) return c.log->error("{}", w.error().message), 1;
+    wait_match(w->raw());
+    for (int i = 0; i < count; ++i) {
+      msg::VelocityCommand v;
+      v.id(sample_id);
+      v.stamp_ns(dds::wall_now_ns());
+      v.velocity_enu_mps(bad_vec(value));
+      // "mode": a mode no IDL value has; "emergency": motors off, as an e-stopped agent sends.
+      v.mode(kind == "mode" ? static_cast<msg::Mode>(17) : kind == "emergency" ? msg::MODE_EMERGENCY : msg::MODE_FLOCKING);
+      if (kind == "emergency") v.velocity_enu_mps(msg::Vector3{});
+      sent += w->write(v) ? 1 : 0;
+      std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
+    }
   } else {
-    return c.log->error("inject: --topic is pose or state"), 2;
+    return c.log->error("inject: --topic is pose, state or velocity_command"), 2;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   std::printf("injected %d %s sample(s) of kind %s (id %u)\n", sent, topic.c_str(), kind.c_str(), sample_id);
@@ -193,9 +292,8 @@ int run_ctl(int argc, char** argv) {
   dds::add_common_options(app, c.common);
   app.require_subcommand(1);
   app.fallthrough();  // common flags may follow the subcommand
-  std::uint32_t id = 0;
-  int expect = 0;
-  double wait_s = 3.0;
+  MissionArgs margs;
+  std::uint32_t& id = margs.id;
   std::map<std::string, dds::Mission> missions{{"takeoff", dds::Mission::kTakeoff},
                                                {"start", dds::Mission::kStart},
                                                {"hold", dds::Mission::kHold},
@@ -206,8 +304,6 @@ int run_ctl(int argc, char** argv) {
     auto* sub = app.add_subcommand(name, name == "estop" ? "EMERGENCY_STOP: every targeted vehicle stops, motors off"
                                                          : std::string(dds::to_string(kind)) + " mission command");
     sub->add_option("--id", id, "Target vehicle (0 = all)")->capture_default_str();
-    sub->add_option("--expect-readers", expect, "Send once this many mission readers matched (0: when settled)");
-    sub->add_option("--wait-s", wait_s, "Longest wait for readers")->capture_default_str();
     mission_cmds[name] = sub;
   }
   double vx = 0, vy = 0, vz = 0, jog_s = 2.0;
@@ -217,6 +313,22 @@ int run_ctl(int argc, char** argv) {
   jog->add_option("--vy", vy, "m/s, ENU")->capture_default_str();
   jog->add_option("--vz", vz, "m/s, ENU")->capture_default_str();
   jog->add_option("--duration", jog_s, "s")->capture_default_str();
+  mission_cmds["jog"] = jog;
+  for (const auto& [name, sub] : mission_cmds) {
+    sub->add_option("--expect-readers", margs.expect_readers, "Send once this many mission readers matched (0: when settled)");
+    sub->add_option("--wait-s", margs.wait_s, "Longest wait for readers")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+    if (name == "takeoff") continue;
+    sub->add_option("--result-wait-s", margs.result_wait_s,
+                    "Longest wait for every targeted vehicle's state to show the result (exit 1 naming those that do not)")
+        ->capture_default_str()->check(CLI::Range(0.0, 600.0));
+    sub->add_option("--expect-vehicles", margs.expect_vehicles, "With --id 0: at least this many vehicles must show the result")
+        ->check(CLI::Range(0, 254));
+  }
+  for (const auto& [name, sub] : mission_cmds) {
+    sub->add_option("--stamp-offset-s", margs.stamp_offset_s,
+                    "Tests only: shift the mission's stamp, as sent by a host whose clock is this far ahead")
+        ->group("Testing")->check(CLI::Range(-1e6, 1e6));
+  }
 
   std::string topic;
   int count = 0;
@@ -236,18 +348,20 @@ int run_ctl(int argc, char** argv) {
   int inj_count = 5;
   double inj_rate = 10;
   auto* inject_cmd = app.add_subcommand("inject", "Publish bad samples (tests): NaN, out of range, bad or duplicate id");
-  inject_cmd->add_option("--topic", inj_topic, "pose or state")->capture_default_str();
-  inject_cmd->add_option("--kind", inj_kind, "nan, range, bad-id, duplicate-id")->capture_default_str()
-      ->check(CLI::IsMember({"nan", "range", "bad-id", "duplicate-id"}));
+  inject_cmd->add_option("--topic", inj_topic, "pose, state or velocity_command")->capture_default_str()
+      ->check(CLI::IsMember({"pose", "state", "velocity_command"}));
+  inject_cmd->add_option("--kind", inj_kind,
+                         "nan, range, bad-id, duplicate-id; velocity_command also: mode (unknown mode), emergency")
+      ->capture_default_str()->check(CLI::IsMember({"nan", "range", "bad-id", "duplicate-id", "mode", "emergency"}));
   inject_cmd->add_option("--id", inj_id, "Vehicle id the samples claim")->capture_default_str();
   inject_cmd->add_option("--count", inj_count)->capture_default_str();
   inject_cmd->add_option("--rate-hz", inj_rate)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  for (const auto& [name, sub] : mission_cmds) {
-    if (*sub) return send_mission(c, missions[name], id, expect, wait_s, core::Vec3::Zero(), 0.0);
+  if (*jog) return send_mission(c, dds::Mission::kJog, margs, core::Vec3(vx, vy, vz), jog_s);
+  for (const auto& [name, kind] : missions) {
+    if (*mission_cmds[name]) return send_mission(c, kind, margs, core::Vec3::Zero(), 0.0);
   }
-  if (*jog) return send_mission(c, dds::Mission::kJog, id, expect, wait_s, core::Vec3(vx, vy, vz), jog_s);
   if (*status_cmd) return status(c, status_wait_s);
   if (*inject_cmd) return inject(c, inj_topic, inj_kind, inj_id, inj_count, inj_rate);
   if (*echo_cmd) {

@@ -2,7 +2,7 @@
 // The DDS node around one vehicle's guidance, shared by flock-agent (a follower: core's
 // controller on k-NN + leader) and flock-leader (its reference path). It keeps the latest own pose
 // (pose topic; other ids' poses are dropped), the latest state of every other vehicle (state topic) and the
-// mission commands. It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
+// mission commands (MissionGate: EMERGENCY_STOP always obeyed; others ordered per writer). It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
 // 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
 // failsafe.neighbour_timeout_s (and alive by liveliness), guidance, then it publishes its UavState
 // (stamped with the pose it was computed from) and its VelocityCommand. A vehicle whose state is
@@ -10,7 +10,9 @@
 // for this), else at its last state's position, while it is within the desired distance d_t and
 // until it is known to be on the ground (core/lost_vehicles.hpp). A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
 // counts as lost. Failsafe policy (architecture.md) lives here and in ModeMachine, never
-// in core. It refuses to start when another process already publishes its id. DDS listeners and
+// in core. It refuses to start when another process already publishes its id, and stops writing
+// velocity commands while one is heard during its run (resuming 1 s after the other went quiet). A
+// jog is clamped to v_max and never closes on a neighbour nearer than d_t (core::jog_velocity). DDS listeners and
 // the main loop share one mutex; EMERGENCY_STOP is answered from the listener so that it does not
 // wait for the next step. Neighbour states are predicted (p + v·t + u·t²/2, v + u·t) to the
 // stamp of the own pose (the agents' phases differ by up to one period). Own velocity: from the
@@ -19,6 +21,7 @@
 
 #include "flock/agent/guidance.hpp"
 #include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
@@ -74,7 +77,7 @@ class AgentNode {
   void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
   void on_state_liveliness(const eprosima::fastdds::dds::LivelinessChangedStatus& s);
-  void on_mission(const msg::MissionCommand& m);
+  void on_mission(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info);
   void on_deadline_missed(const char* topic, std::uint32_t count);
   /// Samples built under the lock and written after it is released: a write may deliver to this
   /// process's own readers synchronously, on this thread.
@@ -88,6 +91,8 @@ class AgentNode {
   void publish(std::optional<Outgoing> out);
   void log_transition(const dds::Transition& t, double now_s);
   dds::Freshness freshness(double now_s) const;
+  /// False while another writer of our id was heard within the last second (during run()).
+  bool commanding_locked(double now_s) const;
   void write_status();
 
   config::Preset preset_;
@@ -118,7 +123,7 @@ class AgentNode {
   // own output memory
   core::Vec3 last_input_mps2_ = core::Vec3::Zero();
   std::uint32_t control_seq_ = 0;
-  std::int64_t last_mission_stamp_ns_ = 0;
+  dds::MissionGate mission_gate_;
   std::optional<std::pair<double, core::Vec3>> jog_;  ///< (until s, velocity)
   bool guided_ = false;  ///< last step flew under guidance (for on_resume)
   // counters
@@ -129,7 +134,11 @@ class AgentNode {
   std::uint64_t steps_ = 0;
   std::vector<double> rx_delay_us_, wake_delay_us_, step_us_;  ///< pose transport, wake-up, step; for the status
   double estop_latency_ms_ = -1.0;
+  /// Another writer of our own id's state: before run(), create() refuses to start; during run(),
+  /// this node stops writing velocity commands (two commanders of one vehicle: neither is trusted).
   std::optional<std::uint32_t> duplicate_seen_;
+  std::optional<double> duplicate_rx_s_;  ///< mono time of the latest such state
+  bool running_ = false;
   double t0_wall_s_ = 0.0;
   double pose_rx_wall_s_ = 0.0;
   std::atomic<dds::StopSignal*> wake_{nullptr};

@@ -54,6 +54,9 @@ struct EndpointOptions {
   /// The nodes do not use it: Fast DDS 2.9's writer-side filtering crashed pose writers (see
   /// agent_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it.
   std::optional<std::string> content_filter;
+  /// Reader only: VOLATILE durability, so the reader gets no history written before it matched
+  /// (a restarted actuator bridge must not replay an old TAKEOFF).
+  bool volatile_durability = false;
 };
 
 inline EndpointOptions with_deadline(double deadline_s) {

@@ -1,8 +1,12 @@
 #pragma once
 // Sample validation at the DDS boundary: a sample with a non-finite number, a value outside the
-// physical limits, an id outside 1..max_id, or an id another writer already owns is rejected
-// before it reaches the controller. RejectLog counts every rejection and logs each distinct
+// physical limits, an enum value outside its IDL range, a stamp more than max_future_stamp_s ahead
+// of the receiver's wall clock, an id outside 1..max_id, or an id another writer already owns is
+// rejected before it reaches the controller (a consumer of a rejected velocity command hovers).
+// Mission stamps are MissionGate's business (an EMERGENCY_STOP is obeyed whatever its stamp). RejectLog counts every rejection and logs each distinct
 // (topic, reason, id) once, with the offending detail.
+
+#include "flock/common/dds/clock.hpp"
 
 #include <flock/msg/flock_msgs.h>
 
@@ -28,6 +32,7 @@ struct ValidationLimits {
   double max_speed_mps = 20.0;
   double max_input_mps2 = 50.0;
   std::uint32_t max_id = 254;
+  double max_future_stamp_s = 1.0;  ///< clock offset between hosts tolerated in sample stamps
 };
 
 struct Rejection {
@@ -35,9 +40,12 @@ struct Rejection {
   std::string detail;
 };
 
-std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& limits);
-std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& limits);
-std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& limits);
+std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& limits,
+                                  std::int64_t now_wall_ns = wall_now_ns());
+std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& limits,
+                                  std::int64_t now_wall_ns = wall_now_ns());
+std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& limits,
+                                  std::int64_t now_wall_ns = wall_now_ns());
 std::optional<Rejection> validate(const msg::MissionCommand& s, const ValidationLimits& limits);
 
 class RejectLog {

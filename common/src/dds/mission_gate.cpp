@@ -1,0 +1,72 @@
+#include "flock/common/dds/mission_gate.hpp"
+
+#include "flock/common/dds/clock.hpp"
+
+#include <fmt/format.h>
+
+namespace flock::dds {
+
+std::string to_string(const WriterGuid& g) {
+  std::string s;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (i == 12) s += '|';
+    else if (i > 0) s += '.';
+    s += fmt::format("{:02x}", g[i]);
+  }
+  return s;
+}
+
+WriterGuid writer_guid(const eprosima::fastdds::dds::SampleInfo& info) {
+  const auto& g = info.sample_identity.writer_guid();
+  WriterGuid out{};
+  for (std::size_t i = 0; i < 12; ++i) out[i] = g.guidPrefix.value[i];
+  for (std::size_t i = 0; i < 4; ++i) out[12 + i] = g.entityId.value[i];
+  return out;
+}
+
+bool MissionGate::admit(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info,
+                        spdlog::logger& log) {
+  const MissionVerdict v = check(m, writer_guid(info), wall_now_ns());
+  if (!v.reason.empty()) {
+    if (v.warn) log.warn("{}", v.reason);
+    else log.info("{}", v.reason);
+  }
+  return v.accept;
+}
+
+MissionVerdict MissionGate::check(const msg::MissionCommand& m, const WriterGuid& writer, std::int64_t now_wall_ns) {
+  const std::int64_t ahead_ns = m.stamp_ns() - now_wall_ns;
+  const bool future = ahead_ns > max_future_ns_;
+  const auto seen = last_seq_.find(writer);
+  if (m.kind() == msg::MISSION_EMERGENCY_STOP) {
+    if (seen == last_seq_.end() || m.seq() > seen->second) last_seq_[writer] = m.seq();
+    if (!future) return {true, false, {}};
+    return {true, true,
+            fmt::format("EMERGENCY_STOP from writer {} is stamped {:.3f} s in the future; obeyed anyway",
+                        to_string(writer), static_cast<double>(ahead_ns) * 1e-9)};
+  }
+  if (future) {
+    return {false, true,
+            fmt::format("mission (kind {}, seq {}) from writer {} refused: stamped {:.3f} s in the future "
+                        "(limit {:.3f} s); check that host's clock",
+                        static_cast<int>(m.kind()), m.seq(), to_string(writer), static_cast<double>(ahead_ns) * 1e-9,
+                        static_cast<double>(max_future_ns_) * 1e-9)};
+  }
+  if (seen != last_seq_.end() && m.seq() <= seen->second) {
+    return {false, false,
+            fmt::format("mission (kind {}, seq {}) from writer {} dropped: not after seq {} of the same writer",
+                        static_cast<int>(m.kind()), m.seq(), to_string(writer), seen->second)};
+  }
+  last_seq_[writer] = m.seq();
+  return {true, false, {}};
+}
+
+bool ArmingGuard::obey_emergency_command(msg::Mode mode) {
+  if (mode != msg::MODE_EMERGENCY) {
+    awaiting_rearm_ = false;
+    return false;
+  }
+  return !awaiting_rearm_;
+}
+
+}  // namespace flock::dds

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Issue 9, items 5 and 6, on flock-sim alone (no agent: flock-ctl inject plays the commander).
+# 1. A velocity command of a mode no IDL value has is not flown: the vehicle hovers (before: the
+#    sim flew its 0.5 m/s).
+# 2. After an e-stop, a TAKEOFF is not undone by EMERGENCY-mode commands still in flight: with
+#    EMERGENCY commands for vehicle 2 streaming across the TAKEOFF, both vehicles take off and stay
+#    up (before: vehicle 2's motors went off again within one command period).
+source "$(dirname "$0")/lib.sh"
+D=(--domain $((110 + DOMAIN_SHIFT)) --swarm it-arming)
+ST="$WORK/sim.json"
+"$BIN/flock-sim" --vehicles 2 "${D[@]}" --status-file "$ST" > "$WORK/sim.log" 2>&1 & PIDS+=($!)
+sj() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {"s": d}))' "$ST" "$1" 2>/dev/null || echo None; }
+wait_for() {  # wait_for EXPR TIMEOUT_S MESSAGE
+  local end=$((SECONDS + $2))
+  until [ "$(sj "$1")" = "True" ]; do [ $SECONDS -lt $end ] || fail "$3 (waited $2 s for: $1)"; sleep 0.1; done
+}
+ok() { if [ "$(sj "$1")" = "True" ]; then echo "ok:   $2   [$1]"; else fail "$2   [$1] (status: $(cat "$ST"))"; fi; }
+wait_for "s['vehicles'] == 2" 20 "the sim is up"
+C=("$BIN/flock-ctl" inject "${D[@]}" --id 2)
+
+# 1. Unknown mode: 0.6 s of 0.5 m/s commands in mode 17 must leave vehicle 2 where it was.
+X0=$(sj "s['vehicle_2_x_m']")
+"${C[@]}" --topic velocity_command --kind mode --count 30 --rate-hz 50
+sleep 0.6  # the status file is rewritten twice a second
+ok "abs(s['vehicle_2_x_m'] - ($X0)) < 0.05" "a command of unknown mode is not flown (vehicle 2 hovers)"
+ok "s['samples_rejected'] >= 30" "every command of unknown mode was rejected and counted"
+grep -q "mode 17 unknown" "$WORK/sim.log" || fail "the rejection does not name the bad mode"
+
+# 2. E-stop, then TAKEOFF while an e-stopped commander's EMERGENCY commands are still arriving.
+"$BIN/flock-ctl" estop "${D[@]}" --expect-readers 1 --result-wait-s 0 > "$WORK/estop.out" 2>&1 || true
+wait_for "s['vehicle_1_motors_off'] == 1 and s['vehicle_2_motors_off'] == 1" 10 "the e-stop switched every motor off"
+"${C[@]}" --topic velocity_command --kind emergency --count 100 --rate-hz 50 > "$WORK/inject.out" 2>&1 &
+INJ=$!
+PIDS+=($INJ)
+C0=$(sj "s['vehicle_2_commands']")
+wait_for "s['vehicle_2_commands'] >= $C0 + 3" 10 "the EMERGENCY commands arrive"
+"$BIN/flock-ctl" takeoff "${D[@]}" --expect-readers 1 > "$WORK/takeoff.out" 2>&1 || fail "takeoff: $(cat "$WORK/takeoff.out")"
+wait "$INJ" || fail "the injector failed"
+sleep 0.6
+cat "$WORK/takeoff.out"
+ok "s['vehicle_2_emergency_ignored'] >= 5" "EMERGENCY commands kept arriving after the TAKEOFF"
+ok "s['vehicle_1_motors_off'] == 0 and s['vehicle_2_motors_off'] == 0" "no motor went off again after the TAKEOFF"
+ok "s['vehicle_1_z_m'] > 0.5 and s['vehicle_2_z_m'] > 0.5" "both vehicles are up"
