@@ -241,8 +241,6 @@ void SimNode::write_status() {
     status_.set("vehicle_" + std::to_string(v.id) + "_motors_off", v.motors_off ? 1.0 : 0.0);
     status_.set("vehicle_" + std::to_string(v.id) + "_commands", static_cast<double>(v.commands));
     status_.set("vehicle_" + std::to_string(v.id) + "_emergency_ignored", static_cast<double>(v.emergency_ignored));
-    status_.set("vehicle_" + std::to_string(v.id) + "_x_m", v.model->position_m().x());
-    status_.set("vehicle_" + std::to_string(v.id) + "_z_m", v.model->position_m().z());
   }
   status_.set("landed", landed);
   status_.write();

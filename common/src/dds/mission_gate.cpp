@@ -1,10 +1,17 @@
 #include "flock/common/dds/mission_gate.hpp"
 
 #include "flock/common/dds/clock.hpp"
+#include "flock/common/dds/convert.hpp"
 
 #include <fmt/format.h>
 
 namespace flock::dds {
+namespace {
+std::string kind_name(msg::MissionKind k) {
+  if (static_cast<std::uint32_t>(k) > msg::MISSION_JOG) return fmt::format("kind {}", static_cast<std::uint32_t>(k));
+  return std::string(to_string(from_msg(k)));
+}
+}  // namespace
 
 std::string to_string(const WriterGuid& g) {
   std::string s;
@@ -47,15 +54,15 @@ MissionVerdict MissionGate::check(const msg::MissionCommand& m, const WriterGuid
   }
   if (future) {
     return {false, true,
-            fmt::format("mission (kind {}, seq {}) from writer {} refused: stamped {:.3f} s in the future "
+            fmt::format("mission {} (seq {}) from writer {} refused: stamped {:.3f} s in the future "
                         "(limit {:.3f} s); check that host's clock",
-                        static_cast<int>(m.kind()), m.seq(), to_string(writer), static_cast<double>(ahead_ns) * 1e-9,
+                        kind_name(m.kind()), m.seq(), to_string(writer), static_cast<double>(ahead_ns) * 1e-9,
                         static_cast<double>(max_future_ns_) * 1e-9)};
   }
   if (seen != last_seq_.end() && m.seq() <= seen->second) {
     return {false, false,
-            fmt::format("mission (kind {}, seq {}) from writer {} dropped: not after seq {} of the same writer",
-                        static_cast<int>(m.kind()), m.seq(), to_string(writer), seen->second)};
+            fmt::format("mission {} (seq {}) from writer {} dropped: not after seq {} of the same writer",
+                        kind_name(m.kind()), m.seq(), to_string(writer), seen->second)};
   }
   last_seq_[writer] = m.seq();
   return {true, false, {}};

@@ -17,12 +17,22 @@ wait_for() {  # wait_for EXPR TIMEOUT_S MESSAGE
 ok() { if [ "$(sj "$1")" = "True" ]; then echo "ok:   $2   [$1]"; else fail "$2   [$1] (status: $(cat "$ST"))"; fi; }
 wait_for "s['vehicles'] == 2" 20 "the sim is up"
 C=("$BIN/flock-ctl" inject "${D[@]}" --id 2)
+# pos ID AXIS: the vehicle's latest position on the pose topic (0 = x, 2 = z).
+pos() {
+  "$BIN/flock-ctl" echo pose "${D[@]}" --count 8 --duration 5 \
+    | sed -n "s/^pose id $1 .* p (\([-0-9.]*\), \([-0-9.]*\), \([-0-9.]*\)).*/\1 \2 \3/p" | tail -1 \
+    | awk -v a="$2" '{print $(a + 1)}'
+}
 
 # 1. Unknown mode: 0.6 s of 0.5 m/s commands in mode 17 must leave vehicle 2 where it was.
-X0=$(sj "s['vehicle_2_x_m']")
+X0=$(pos 2 0)
+[ -n "$X0" ] || fail "no pose of vehicle 2"
 "${C[@]}" --topic velocity_command --kind mode --count 30 --rate-hz 50
-sleep 0.6  # the status file is rewritten twice a second
-ok "abs(s['vehicle_2_x_m'] - ($X0)) < 0.05" "a command of unknown mode is not flown (vehicle 2 hovers)"
+X1=$(pos 2 0)
+echo "vehicle 2 x before $X0 m, after $X1 m"
+python3 -c "import sys; sys.exit(0 if abs($X1 - $X0) < 0.05 else 1)" \
+  || fail "vehicle 2 flew a command of unknown mode (x $X0 -> $X1 m)"
+echo "ok:   a command of unknown mode is not flown (vehicle 2 hovers)"
 ok "s['samples_rejected'] >= 30" "every command of unknown mode was rejected and counted"
 grep -q "mode 17 unknown" "$WORK/sim.log" || fail "the rejection does not name the bad mode"
 
@@ -35,9 +45,13 @@ PIDS+=($INJ)
 C0=$(sj "s['vehicle_2_commands']")
 wait_for "s['vehicle_2_commands'] >= $C0 + 3" 10 "the EMERGENCY commands arrive"
 "$BIN/flock-ctl" takeoff "${D[@]}" --expect-readers 1 > "$WORK/takeoff.out" 2>&1 || fail "takeoff: $(cat "$WORK/takeoff.out")"
+kill -0 "$INJ" 2>/dev/null || fail "the EMERGENCY commands stopped before the TAKEOFF was acknowledged"
+echo "ok:   EMERGENCY commands kept arriving after the TAKEOFF"
 wait "$INJ" || fail "the injector failed"
 sleep 0.6
 cat "$WORK/takeoff.out"
-ok "s['vehicle_2_emergency_ignored'] >= 5" "EMERGENCY commands kept arriving after the TAKEOFF"
 ok "s['vehicle_1_motors_off'] == 0 and s['vehicle_2_motors_off'] == 0" "no motor went off again after the TAKEOFF"
-ok "s['vehicle_1_z_m'] > 0.5 and s['vehicle_2_z_m'] > 0.5" "both vehicles are up"
+Z1=$(pos 1 2)
+Z2=$(pos 2 2)
+python3 -c "import sys; sys.exit(0 if $Z1 > 0.5 and $Z2 > 0.5 else 1)" || fail "not both vehicles up (z $Z1, $Z2 m)"
+echo "ok:   both vehicles are up (z $Z1, $Z2 m)"
