@@ -29,8 +29,8 @@ expect swarm-fault-time "'5s' is not a finite number" flock-swarm "${D[@]}" --fa
 expect swarm-fault-id "'2junk' is not an integer" flock-swarm "${D[@]}" --fault 5:kill:2junk --out "$tmp/run"
 expect swarm-duration-inf "'inf' is not a finite number" flock-swarm "${D[@]}" --duration inf --out "$tmp/run"
 expect tello-drone-id "vehicle id '255' must be in 1..254" flock-tello-bridge "${D[@]}" --drone 255=127.0.0.1
-expect tello-mission-age "'-1' must be in" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --mission-max-age-s -1
-expect tello-mission-age-nan "'nan' is not a finite number" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --mission-max-age-s nan
+expect tello-rc-resend "'-1' must be in" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --rc-resend-s -1
+expect tello-rc-resend-nan "'nan' is not a finite number" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --rc-resend-s nan
 expect tello-pose-timeout "'0' must be in" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --pose-timeout-s 0
 expect tello-land-before-hover "--land-after-s 0.1 must be greater than --hover-after-s 0.5" flock-tello-bridge "${D[@]}" \
   --drone 2=127.0.0.1 --hover-after-s 0.5 --land-after-s 0.1
