@@ -55,3 +55,26 @@ Z1=$(pos 1 2)
 Z2=$(pos 2 2)
 python3 -c "import sys; sys.exit(0 if $Z1 > 0.5 and $Z2 > 0.5 else 1)" || fail "not both vehicles up (z $Z1, $Z2 m)"
 echo "ok:   both vehicles are up (z $Z1, $Z2 m)"
+
+# 3. Item 5: a second writer of vehicle 2's id while agent 2 runs: agent 2 stops commanding
+#    (sim: vehicle 2's command count stalls), names the writer, and resumes once it is gone.
+"$BIN/flock-agent" --id 2 "${D[@]}" > "$WORK/agent-2.log" 2>&1 & PIDS+=($!)
+C0=$(sj "s['vehicle_2_commands']")
+wait_for "s['vehicle_2_commands'] >= $C0 + 20" 20 "agent 2 commands vehicle 2"
+"${C[@]}" --topic state --kind duplicate-id --count 50 --rate-hz 20 > "$WORK/dup.out" 2>&1 &
+DUP=$!
+PIDS+=($DUP)
+for _ in $(seq 100); do grep -q "another writer" "$WORK/agent-2.log" && break; sleep 0.05; done
+sleep 0.7  # let a status file written before the stop go by
+N1=$(sj "s['vehicle_2_commands']")
+sleep 1.0
+N2=$(sj "s['vehicle_2_commands']")
+kill -0 "$DUP" 2>/dev/null || fail "the duplicate writer stopped too early to judge"
+echo "vehicle 2 commands while the duplicate writes: $N1 -> $N2"
+[ "$N2" = "$N1" ] || fail "agent 2 kept commanding while another writer published its id ($N1 -> $N2)"
+echo "ok:   agent 2 stopped commanding while another writer published its id"
+grep -q "another writer (.*) publishes the state of vehicle 2" "$WORK/agent-2.log" || fail "the error does not name the writer"
+echo "ok:   the error names the other writer"
+wait "$DUP" || true
+wait_for "s['vehicle_2_commands'] >= $N2 + 20" 10 "agent 2 resumes once the other writer is gone"
+echo "ok:   agent 2 resumed once the other writer was gone"
