@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Issue 9, items 5 and 6, on flock-sim alone (no agent: flock-ctl inject plays the commander).
+# (Part 3 below: a runtime duplicate id silences the agent; part 4: a jog is clamped to v_max.)
 # 1. A velocity command of a mode no IDL value has is not flown: the vehicle hovers (before: the
 #    sim flew its 0.5 m/s).
 # 2. After an e-stop, a TAKEOFF is not undone by EMERGENCY-mode commands still in flight: with
@@ -78,3 +79,22 @@ echo "ok:   the error names the other writer"
 wait "$DUP" || true
 wait_for "s['vehicle_2_commands'] >= $N2 + 20" 10 "agent 2 resumes once the other writer is gone"
 echo "ok:   agent 2 resumed once the other writer was gone"
+
+# 4. Item 6: a jog asking 2 m/s flies at most v_max (paper-tuned: 0.35 m/s, config/presets), not 2 m/s.
+VMAX=0.35
+JOG_S=1.5
+JX0=$(pos 2 0)
+"$BIN/flock-ctl" jog --id 2 --vx 2.0 --duration "$JOG_S" "${D[@]}" --expect-readers 2 > "$WORK/jog.out" 2>&1 \
+  || fail "jog not applied: $(cat "$WORK/jog.out")"
+T0=$SECONDS
+sleep "$JOG_S"
+sleep 1.0
+JX1=$(pos 2 0)
+WINDOW_S=$((SECONDS - T0 + 2))  # whole seconds, rounded up generously (pose reads take time too)
+echo "vehicle 2 x before the jog $JX0 m, after $JX1 m (window < $WINDOW_S s)"
+# Bound: nothing here commands more than v_max (the jog, then HOLD's controller), over the whole
+# window between the two pose reads; a 2 m/s jog flown as asked covers 3 m in its 1.5 s alone.
+python3 -c "import sys; sys.exit(0 if abs($JX1 - $JX0) <= $VMAX * $WINDOW_S else 1)" \
+  || fail "the jog flew faster than v_max (x $JX0 -> $JX1 m within $WINDOW_S s)"
+python3 -c "import sys; sys.exit(0 if $JX1 - $JX0 >= 0.2 else 1)" || fail "the jog did not move vehicle 2 ($JX0 -> $JX1 m)"
+echo "ok:   a 2 m/s jog moved vehicle 2 by $(python3 -c "print(round($JX1 - $JX0, 3))") m in $JOG_S s (v_max $VMAX m/s)"
