@@ -16,7 +16,7 @@ set_target_properties(flock_tello PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # flock::tello_udp — the UDP driver for one or several Tellos, and the emulated Tello endpoint of
 # the virtual lab (not in the fuzz build).
 if(NOT FLOCK_BUILD_FUZZ)
-  add_library(flock_tello_udp STATIC src/tello_driver.cpp src/tello_emulator_endpoint.cpp)
+  add_library(flock_tello_udp STATIC src/tello_driver.cpp src/tello_emulator_endpoint.cpp src/hover_watchdog.cpp)
   add_library(flock::tello_udp ALIAS flock_tello_udp)
   target_link_libraries(flock_tello_udp PUBLIC flock::tello flock::udp)
 endif()

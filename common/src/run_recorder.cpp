@@ -4,9 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace flock::common {
 namespace {
@@ -46,7 +50,78 @@ std::string script_dir() {
 #endif
 }
 
+constexpr double kFlushPeriod_s = 1.0;
+constexpr const char* kCsvHeader =
+    "t_s,id,role,mode,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ux_mps2,uy_mps2,uz_mps2,"
+    "order,d_min_m,d_avg_m,d_max_m,unsafe,neighbours\n";
+
+std::string csv_rows(double t_s, const std::vector<RecordedVehicle>& frame, const core::InstantMetrics& m) {
+  std::string out;
+  char buf[512];
+  for (const auto& v : frame) {
+    const auto& st = v.state;
+    std::snprintf(buf, sizeof buf,
+                  "%.4f,%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,", t_s,
+                  st.id, st.role == core::Role::kLeader ? "leader" : "follower", v.mode.c_str(), st.position_m.x(),
+                  st.position_m.y(), st.position_m.z(), st.velocity_mps.x(), st.velocity_mps.y(),
+                  st.velocity_mps.z(), st.last_input_mps2.x(), st.last_input_mps2.y(), st.last_input_mps2.z(),
+                  m.order, m.d_min_m, m.d_avg_m, m.d_max_m, m.unsafe ? 1 : 0);
+    out += buf;
+    for (std::size_t k = 0; k < v.neighbour_ids.size(); ++k) {
+      if (k > 0) out += '|';
+      out += std::to_string(v.neighbour_ids[k]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+bool put(std::FILE* f, const std::string& text) {
+  return std::fwrite(text.data(), 1, text.size(), f) == text.size();
+}
+
 }  // namespace
+
+std::expected<void, std::string> write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) return std::unexpected("cannot write '" + tmp + "': " + std::strerror(errno));
+  const bool ok = put(f, text) && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const int saved = errno;
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    return std::unexpected("write error on '" + tmp + "': " + std::strerror(ok ? errno : saved));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    return std::unexpected("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
+  }
+  return {};
+}
+
+std::expected<void, std::string> RunRecorder::stream_to(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return std::unexpected("cannot create run folder '" + dir + "': " + ec.message());
+  const std::string path = (fs::path(dir) / "timeseries.csv").string();
+  stream_.reset(std::fopen(path.c_str(), "w"));
+  if (!stream_) return std::unexpected("cannot write '" + path + "': " + std::strerror(errno));
+  stream_dir_ = dir;
+  stream_error_.clear();
+  bool ok = put(stream_.get(), kCsvHeader);
+  for (std::size_t i = 0; i < frames_.size() && ok; ++i) ok = put(stream_.get(), csv_rows(times_s_[i], frames_[i], metrics_[i]));
+  next_flush_t_s_ = (times_s_.empty() ? 0.0 : times_s_.back()) + kFlushPeriod_s;
+  if (!ok || !flush()) return std::unexpected("write error on '" + path + "': " + std::strerror(errno));
+  return {};
+}
+
+bool RunRecorder::flush() {
+  if (!stream_) return stream_error_.empty();
+  if (stream_error_.empty() && (std::fflush(stream_.get()) != 0 || std::ferror(stream_.get()))) {
+    stream_error_ = "write error on '" + stream_dir_ + "/timeseries.csv': " + std::strerror(errno);
+  }
+  return stream_error_.empty();
+}
 
 RunRecorder::RunRecorder(RunInfo info) : info_(std::move(info)) {}
 
@@ -63,6 +138,14 @@ void RunRecorder::record(double t_s, const std::vector<RecordedVehicle>& vehicle
   metrics_.push_back(core::compute_instant_metrics(states, neighbours, info_.collision_radius_m));
   times_s_.push_back(t_s);
   frames_.push_back(std::move(frame));
+  if (stream_ && stream_error_.empty()) {
+    if (!put(stream_.get(), csv_rows(t_s, frames_.back(), metrics_.back()))) {
+      stream_error_ = "write error on '" + stream_dir_ + "/timeseries.csv': " + std::strerror(errno);
+    } else if (t_s >= next_flush_t_s_) {
+      next_flush_t_s_ = t_s + kFlushPeriod_s;
+      (void)flush();
+    }
+  }
 }
 
 RunSummary RunRecorder::summarize() const {
@@ -176,50 +259,35 @@ std::string summary_to_json(const RunSummary& s) {
   if (s.step_time_us_median >= 0) o << ",\n  \"step_time_us_median\": " << num(s.step_time_us_median);
   else o << ",\n  \"step_time_us_median\": null";
   for (const auto& [k, v] : s.extras) o << ",\n  " << str(k) << ": " << num(v);
+  o << ",\n  \"interrupted\": " << (s.interrupted ? "true" : "false");
   o << "\n}\n";
   return o.str();
 }
 
 std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir, bool plot,
-                                                          const std::map<std::string, double>& extras) const {
+                                                          const std::map<std::string, double>& extras,
+                                                          bool interrupted) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return std::unexpected("cannot create run folder '" + dir + "': " + ec.message());
-  {
-    std::ofstream csv(fs::path(dir) / "timeseries.csv");
-    if (!csv) return std::unexpected("cannot write '" + dir + "/timeseries.csv'");
-    csv << "t_s,id,role,mode,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ux_mps2,uy_mps2,uz_mps2,"
-           "order,d_min_m,d_avg_m,d_max_m,unsafe,neighbours\n";
-    char buf[512];
-    for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const auto& m = metrics_[i];
-      for (const auto& v : frames_[i]) {
-        std::string nb;
-        for (int id : v.neighbour_ids) {
-          if (!nb.empty()) nb += '|';
-          nb += std::to_string(id);
-        }
-        const auto& st = v.state;
-        std::snprintf(buf, sizeof buf,
-                      "%.4f,%d,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,",
-                      times_s_[i], st.id, st.role == core::Role::kLeader ? "leader" : "follower",
-                      v.mode.c_str(), st.position_m.x(), st.position_m.y(), st.position_m.z(),
-                      st.velocity_mps.x(), st.velocity_mps.y(), st.velocity_mps.z(), st.last_input_mps2.x(),
-                      st.last_input_mps2.y(), st.last_input_mps2.z(), m.order, m.d_min_m, m.d_avg_m,
-                      m.d_max_m, m.unsafe ? 1 : 0);
-        csv << buf << nb << "\n";
-      }
-    }
-    if (!csv) return std::unexpected("write error on '" + dir + "/timeseries.csv'");
+  const bool streamed_here = stream_ && fs::equivalent(fs::path(stream_dir_), fs::path(dir), ec);
+  if (streamed_here) {
+    const bool ok = flush();
+    const int closed = std::fclose(stream_.release());
+    if (!ok) return std::unexpected(stream_error_);
+    if (closed != 0) return std::unexpected("write error on '" + dir + "/timeseries.csv': " + std::strerror(errno));
+  } else {
+    std::string csv = kCsvHeader;
+    for (std::size_t i = 0; i < frames_.size(); ++i) csv += csv_rows(times_s_[i], frames_[i], metrics_[i]);
+    if (auto w = write_file_atomically((fs::path(dir) / "timeseries.csv").string(), csv); !w) return std::unexpected(w.error());
   }
   RunSummary s = summarize();
   s.extras = extras;
+  s.interrupted = interrupted;
   if (step_times_us_.empty()) s.step_time_us_median = -1;  // no timing recorded: null
-  {
-    std::ofstream js(fs::path(dir) / "summary.json");
-    if (!js) return std::unexpected("cannot write '" + dir + "/summary.json'");
-    js << summary_to_json(s);
+  if (auto w = write_file_atomically((fs::path(dir) / "summary.json").string(), summary_to_json(s)); !w) {
+    return std::unexpected(w.error());
   }
   if (plot) {
     const std::string cmd = python_for_plots() + " '" + script_dir() + "/plot_run.py' '" + dir + "' --dt-target " +

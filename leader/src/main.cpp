@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(flock::dds::finite_in(0.0, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
 
   auto dds = flock::dds::apply_common_options(common, "flock-leader");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
@@ -30,7 +32,5 @@ int main(int argc, char** argv) {
     log->error("cannot start: {}", node.error().message);
     return node.error().code == flock::dds::DdsErrc::kDuplicateId ? 3 : 1;
   }
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   return (*node)->run(stop);
 }

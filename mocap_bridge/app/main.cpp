@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
                  "A body without an accepted pose this long starts a new track")
       ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& b : bodies) {
     auto mapping = flock::natnet::parse_body_mapping(b);
@@ -64,7 +66,5 @@ int main(int argc, char** argv) {
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
   auto node = flock::mocap::MocapBridgeNode::create(*dds, std::move(options));
   if (!node) return flock::dds::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), 1;
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   return (*node)->run(stop);
 }

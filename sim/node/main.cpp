@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   flock::simnode::LabOptions lab;
   flock::simnode::add_lab_options(app, lab);
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& d : drops) {
     auto drop = flock::simnode::parse_drop_pose(d);
@@ -39,13 +41,9 @@ int main(int argc, char** argv) {
     auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,
                                                     options.status_file, lab);
     if (!lab_node) return flock::dds::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), 1;
-    flock::dds::StopSignal stop;
-    flock::dds::install_stop_handlers(stop);
     return (*lab_node)->run(stop);
   }
   auto node = flock::simnode::SimNode::create(*dds, *preset, options);
   if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), 1;
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   return (*node)->run(stop);
 }

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")
       ->capture_default_str()->check(flock::dds::finite_in(0.01, 10.0));
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& text : drones) {
     auto drone = flock::tello::parse_drone_mapping(text);
@@ -48,7 +50,5 @@ int main(int argc, char** argv) {
                         link.hover_after_s), 2;
   auto node = flock::tellonode::TelloBridgeNode::create(*dds, *preset, std::move(options));
   if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), 1;
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   return (*node)->run(stop);
 }

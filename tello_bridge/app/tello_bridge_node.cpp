@@ -2,6 +2,7 @@
 
 #include "flock/common/dds/clock.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace flock::tellonode {
@@ -18,7 +19,19 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
   auto driver = tello::TelloDriver::create(options.driver);
   if (!driver) return std::unexpected(driver.error());
   std::unique_ptr<TelloBridgeNode> self(new TelloBridgeNode(std::move(options), std::move(*driver)));
-  for (int id : self->driver_.vehicle_ids()) self->vehicles_[id] = Vehicle{};
+  self->driver_.start(dds::mono_now_s());  // rc 0 0 0 0 to every drone, then `command`: before DDS
+  tello::HoverWatchdogConfig wd;
+  wd.local_ip = self->options_.driver.local_ip;
+  wd.stall_after_s = self->options_.stall_hover_s;
+  for (int id : self->driver_.vehicle_ids()) {
+    self->vehicles_[id] = Vehicle{};
+    self->own_ids_.insert(static_cast<std::uint32_t>(id));
+    wd.drones.push_back(self->driver_.status(id)->endpoint);
+  }
+  auto watchdog = tello::HoverWatchdog::create(std::move(wd));
+  if (!watchdog) return std::unexpected(watchdog.error());
+  self->watchdog_ = std::move(*watchdog);
+  self->watchdog_->start();
 
   auto participant = dds::Participant::create(dds_options);
   if (!participant) return std::unexpected(participant.error().message);
@@ -30,7 +43,8 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
   TelloBridgeNode* raw = self.get();
   dds::ReaderCallbacks<msg::MocapPose> pose_cb;
   pose_cb.on_sample = [raw](const msg::MocapPose& p, const auto&) {
-    if (!p.tracking_valid()) return;
+    if (!p.tracking_valid() || !raw->own_ids_.contains(p.id())) return;
+    if (dds::validate(p, raw->limits_)) return;  // counted by the agents; a bad yaw never flies
     const double yaw = yaw_from(p.orientation());
     if (!std::isfinite(yaw)) return;
     std::lock_guard lock(raw->mutex_);
@@ -39,8 +53,8 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
   if (auto r = self->participant_->make_reader<msg::MocapPose>(pose_cb); !r) return std::unexpected(r.error().message);
   dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
   cmd_cb.on_sample = [raw](const msg::VelocityCommand& c, const auto&) {
-    std::lock_guard lock(raw->mutex_);
-    raw->inbox_.emplace_back(c);
+    if (!raw->own_ids_.contains(c.id())) return;  // another bridge's vehicle, or a bad id
+    raw->enqueue(c);
   };
   if (auto r = self->participant_->make_reader<msg::VelocityCommand>(
           cmd_cb, dds::with_deadline(3.0 * preset.mrf.period_s));
@@ -54,7 +68,7 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
       return;
     }
     std::lock_guard lock(raw->mutex_);
-    if (raw->mission_gate_.admit(m, info, *raw->log_)) raw->inbox_.emplace_back(m);
+    if (raw->mission_gate_.admit(m, info, *raw->log_)) raw->enqueue_locked(m);
   };
   dds::EndpointOptions no_history;
   no_history.volatile_durability = true;
@@ -75,6 +89,33 @@ TelloBridgeNode::TelloBridgeNode(TelloBridgeOptions options, tello::TelloDriver 
       driver_(std::move(driver)),
       log_(dds::make_logger("tello_bridge")),
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
+
+TelloBridgeNode::~TelloBridgeNode() {
+  participant_.reset();
+  watchdog_.reset();
+}
+
+void TelloBridgeNode::enqueue(Inbox item) {
+  std::lock_guard lock(mutex_);
+  enqueue_locked(std::move(item));
+}
+
+void TelloBridgeNode::enqueue_locked(Inbox item) {
+  if (inbox_.size() >= kMaxInbox) {
+    const auto oldest_velocity = std::find_if(inbox_.begin(), inbox_.end(), [](const Inbox& i) {
+      return std::holds_alternative<msg::VelocityCommand>(i);
+    });
+    ++inbox_dropped_;
+    if (oldest_velocity != inbox_.end()) {
+      inbox_.erase(oldest_velocity);
+    } else if (std::holds_alternative<msg::VelocityCommand>(item)) {
+      return;  // a full inbox of missions: the new velocity command goes
+    } else {
+      inbox_.pop_front();
+    }
+  }
+  inbox_.push_back(std::move(item));
+}
 
 void TelloBridgeNode::apply(const msg::VelocityCommand& c, double now_s) {
   const int id = static_cast<int>(c.id());
@@ -216,17 +257,34 @@ void TelloBridgeNode::shutdown() {
     }
   }
   const double end_s = now_s + options_.shutdown_flush_s;
-  while (dds::mono_now_s() < end_s) (void)driver_.poll(dds::mono_now_s(), 10);
+  while (dds::mono_now_s() < end_s) {
+    (void)driver_.poll(dds::mono_now_s(), 10);
+    watchdog_->feed();
+  }
   log_events();
 }
 
 int TelloBridgeNode::run(dds::StopSignal& stop) {
-  driver_.start(dds::mono_now_s());
+  const auto systemd_watchdog_s = dds::sd_watchdog_period_s();
+  if (systemd_watchdog_s) log_->info("systemd watchdog: {:.2f} s, fed by the loop", *systemd_watchdog_s);
+  (void)dds::sd_notify("READY=1");
+  double last_sd_feed_s = 0.0;
   while (!stop.stopped()) {
+    watchdog_->feed();
     std::deque<Inbox> pending;
+    std::uint64_t dropped = 0;
     {
       std::lock_guard lock(mutex_);
       pending.swap(inbox_);
+      dropped = inbox_dropped_;
+    }
+    if (dropped != inbox_dropped_logged_ && limiter_.allow("inbox")) {
+      log_->warn("inbox full: {} samples dropped so far (more than {} queued)", dropped, kMaxInbox);
+      inbox_dropped_logged_ = dropped;
+    }
+    if (systemd_watchdog_s && dds::mono_now_s() - last_sd_feed_s >= 0.5 * *systemd_watchdog_s) {
+      last_sd_feed_s = dds::mono_now_s();
+      (void)dds::sd_notify("WATCHDOG=1");
     }
     const double now_s = dds::mono_now_s();
     for (const auto& item : pending) std::visit([&](const auto& sample) { apply(sample, now_s); }, item);
@@ -236,7 +294,9 @@ int TelloBridgeNode::run(dds::StopSignal& stop) {
     log_events();
     publish_status(dds::mono_now_s());
   }
+  (void)dds::sd_notify("STOPPING=1");
   shutdown();
+  watchdog_.reset();  // stopped on purpose: no hover after the goodbye `land`
   return 0;
 }
 

@@ -10,6 +10,12 @@
 // future stamp refused); the mission reader is VOLATILE, so a restarted bridge never replays the
 // topic's history (an old TAKEOFF). After a TAKEOFF, EMERGENCY commands still in flight are
 // ignored (ArmingGuard). A velocity command that fails validation makes its drone hover.
+// Lifecycle (issue 9): create() hovers every drone (`rc 0 0 0 0`, then the handshake) before it
+// touches DDS, so a restarted bridge stops a stale rc at once; a HoverWatchdog thread hovers every
+// drone when the loop stalls for stall_hover_s; under systemd the loop feeds WatchdogSec
+// (sd_notify WATCHDOG=1). Poses are kept for this bridge's drones only (valid samples), and the
+// inbox holds at most kMaxInbox samples (the oldest velocity command goes first; dropped ones
+// are counted and logged).
 
 #include "flock/common/config.hpp"
 #include "flock/common/dds/logging.hpp"
@@ -17,6 +23,7 @@
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
 #include "flock/common/dds/validation.hpp"
+#include "flock/tello/hover_watchdog.hpp"
 #include "flock/tello/tello_driver.hpp"
 
 #include <deque>
@@ -24,6 +31,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <variant>
 
@@ -35,6 +43,7 @@ struct TelloBridgeOptions {
   double link_timeout_s = 2.0;    ///< no reply or state this long: link_ok false
   double status_period_s = 0.5;
   double shutdown_flush_s = 0.3;  ///< time given to the final `land` datagrams on stop
+  double stall_hover_s = 0.3;     ///< the loop silent this long: the watchdog thread hovers every drone
 };
 
 class TelloBridgeNode {
@@ -43,6 +52,11 @@ class TelloBridgeNode {
                                                                             const config::Preset& preset,
                                                                             TelloBridgeOptions options);
   int run(dds::StopSignal& stop);
+  /// The participant (and so every DDS callback) goes first: they use the mutex and the inbox.
+  ~TelloBridgeNode();
+  TelloBridgeNode(const TelloBridgeNode&) = delete;
+  TelloBridgeNode& operator=(const TelloBridgeNode&) = delete;
+  static constexpr std::size_t kMaxInbox = 1024;
 
  private:
   struct PoseYaw {
@@ -63,6 +77,8 @@ class TelloBridgeNode {
   void log_events();
   void publish_status(double now_s);
   void shutdown();
+  void enqueue(Inbox item);
+  void enqueue_locked(Inbox item);  ///< mutex_ held
 
   TelloBridgeOptions options_;
   tello::TelloDriver driver_;
@@ -78,6 +94,10 @@ class TelloBridgeNode {
   std::map<int, Vehicle> vehicles_;
   double last_status_s_ = 0.0;
   dds::MissionGate mission_gate_;  ///< used under mutex_, in the listener
+  std::set<std::uint32_t> own_ids_;  ///< fixed in create(): read by the DDS callbacks without a lock
+  std::uint64_t inbox_dropped_ = 0;  ///< under mutex_
+  std::uint64_t inbox_dropped_logged_ = 0;
+  std::unique_ptr<tello::HoverWatchdog> watchdog_;
 };
 
 }  // namespace flock::tellonode

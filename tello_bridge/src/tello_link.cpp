@@ -71,7 +71,15 @@ void TelloLink::start(double now_s) {
   in_flight_.reset();
   phase_ = LinkPhase::failed;
   next_handshake_s_ = now_s;
+  if (may_be_airborne()) send_hover(now_s);  // a drone still in SDK mode stops its last rc at once
   pump(now_s);
+}
+
+void TelloLink::send_hover(double now_s) {
+  current_rc_ = kRcHover;
+  rc_dirty_ = false;
+  send(format_rc(kRcHover), now_s);
+  last_rc_send_s_ = now_s;
 }
 
 TelloLink::Pending TelloLink::make_mission(Mission mission) const {
@@ -166,6 +174,7 @@ void TelloLink::complete(bool ok, std::string_view reply, double now_s) {
     case Kind::handshake:
       if (ok) {
         emit(LinkEventKind::handshake_ok, done.text, std::string(reply), now_s);
+        if (may_be_airborne()) send_hover(now_s);  // SDK mode is on now: the rc is heard for sure
         phase_ = LinkPhase::configuring;
         Pending speed;
         speed.kind = Kind::speed;

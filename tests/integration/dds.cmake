@@ -15,6 +15,8 @@ set(FLOCK_DDS_IT_TESTS
   sample_loss:150
   estop_clock_skew:90
   arming_and_bad_mode:60
+  swarm_killed:90
+  swarm_interrupted:90
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})

@@ -31,6 +31,7 @@ add_executable(flock_test_bridges_loopback
   ${_bridges_dir}/natnet_client_loopback_test.cpp
   ${_bridges_dir}/natnet_server_loopback_test.cpp
   ${_bridges_dir}/tello_driver_loopback_test.cpp
+  ${_bridges_dir}/hover_watchdog_loopback_test.cpp
   ${_bridges_dir}/virtual_lab_loopback_test.cpp
 )
 target_link_libraries(flock_test_bridges_loopback PRIVATE

@@ -9,3 +9,11 @@ gtest_discover_tests(flock_dds_unit_tests PROPERTIES LABELS "unit;dds")
 add_test(NAME dds_cli_number_errors
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/dds/cli_number_errors.sh $<TARGET_FILE_DIR:flock-swarm>)
 set_tests_properties(dds_cli_number_errors PROPERTIES LABELS "unit;dds" TIMEOUT 300)
+target_sources(flock_dds_unit_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/dds/run_shell_test.cpp)
+
+# flock-swarm's process supervisor (posix_spawn, signal mask, parent pid): local processes only.
+if(TARGET flock_swarm)
+  add_executable(flock_swarm_unit_tests ${CMAKE_CURRENT_LIST_DIR}/dds/supervisor_test.cpp)
+  target_link_libraries(flock_swarm_unit_tests PRIVATE flock::swarm GTest::gtest_main)
+  gtest_discover_tests(flock_swarm_unit_tests PROPERTIES LABELS "unit;dds")
+endif()

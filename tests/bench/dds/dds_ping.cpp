@@ -35,13 +35,13 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s)->capture_default_str();
   app.add_option("--id", id, "Key used for the ping samples")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
   auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping");
   if (!opts) return std::fprintf(stderr, "%s\n", opts.error().c_str()), 2;
   auto p = flock::dds::Participant::create(*opts);
   if (!p) return std::fprintf(stderr, "%s\n", p.error().message.c_str()), 1;
   auto& participant = **p;
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   const std::string filter = "id = " + std::to_string(id);
 
   if (pong) {

@@ -153,10 +153,12 @@ TEST(TelloDriverLoopback, HandshakeComesFirst) {
   lab.run(0.3);
 
   const auto heard = lab.a->texts();
-  ASSERT_GE(heard.size(), 3U);
-  EXPECT_EQ(heard[0], "command");
-  EXPECT_EQ(heard[1], "speed 50");
-  EXPECT_EQ(heard[2], "takeoff");
+  ASSERT_GE(heard.size(), 5U);
+  EXPECT_EQ(heard[0], "rc 0 0 0 0");
+  EXPECT_EQ(heard[1], "command");
+  EXPECT_EQ(heard[2], "rc 0 0 0 0");
+  EXPECT_EQ(heard[3], "speed 50");
+  EXPECT_EQ(heard[4], "takeoff");
 }
 
 TEST(TelloDriverLoopback, TakeoffAndLandWaitForOk) {
@@ -350,7 +352,8 @@ TEST(TelloDriverLoopback, RestartedDriverTakesBackAFlyingDroneWithoutTakeoff) {
   run(after, 0.3, &second);
 
   ASSERT_GT(fake->heard.size(), restart_at + 2);
-  EXPECT_EQ(fake->heard[restart_at].text, "command");
+  EXPECT_EQ(fake->heard[restart_at].text, "rc 0 0 0 0");  // a restarted bridge hovers before anything
+  EXPECT_EQ(fake->heard[restart_at + 1].text, "command");
   EXPECT_EQ(after.status(2)->flight, FlightState::unknown);
   EXPECT_GE(fake->count("rc 0 25 0 0"), 1U);
   EXPECT_EQ(fake->count("takeoff"), 1U);

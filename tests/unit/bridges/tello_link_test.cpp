@@ -79,7 +79,7 @@ std::vector<LinkEvent> events_of(TelloLink& link, LinkEventKind kind, std::vecto
   return out;
 }
 
-TEST(TelloLink, HandshakeCommandComesFirstThenSpeed) {
+TEST(TelloLink, HoverFirstThenCommandThenHoverThenSpeed) {
   TelloLink sut(TelloLinkParams{.speed_cm_s = 60});
   SimulatedTello drone(sut);
   sut.request(Mission::takeoff, 0.0);
@@ -89,12 +89,52 @@ TEST(TelloLink, HandshakeCommandComesFirstThenSpeed) {
   drone.collect(0.0);
   drone.run_until(1.0);
 
+  // Issue 9 item 7: `rc 0 0 0 0` at start-up and right after `command` is acknowledged.
   const auto texts = drone.texts();
-  ASSERT_GE(texts.size(), 3U);
-  EXPECT_EQ(texts[0], "command");
-  EXPECT_EQ(texts[1], "speed 60");
-  EXPECT_EQ(texts[2], "takeoff");
+  ASSERT_GE(texts.size(), 5U);
+  EXPECT_EQ(texts[0], "rc 0 0 0 0");
+  EXPECT_EQ(texts[1], "command");
+  EXPECT_EQ(texts[2], "rc 0 0 0 0");
+  EXPECT_EQ(texts[3], "speed 60");
+  EXPECT_EQ(texts[4], "takeoff");
   EXPECT_EQ(sut.phase(), LinkPhase::ready);
+}
+
+TEST(TelloLink, HoverGoesOutAtStartAndTheMomentCommandIsAcknowledged) {
+  TelloLink sut;
+  SimulatedTello drone(sut);
+  drone.reply_delay_s = 0.3;
+
+  sut.start(5.0);
+  const auto at_start = sut.take_outgoing();
+  sut.on_reply("ok", 5.3);
+  const auto at_ack = sut.take_outgoing();
+
+  ASSERT_EQ(at_start.size(), 2U);
+  EXPECT_EQ(at_start[0], "rc 0 0 0 0");
+  EXPECT_EQ(at_start[1], "command");
+  ASSERT_FALSE(at_ack.empty());
+  EXPECT_EQ(at_ack[0], "rc 0 0 0 0");
+}
+
+TEST(TelloLink, NoHoverAtStartForADroneKnownToBeLanded) {
+  TelloLink sut;
+  SimulatedTello drone(sut);
+  sut.start(0.0);
+  drone.collect(0.0);
+  drone.run_until(1.0);
+  sut.request(Mission::land, 1.0);  // unknown -> landing -> landed
+  drone.collect(1.0);
+  drone.run_until(2.0);
+  ASSERT_EQ(sut.flight(), FlightState::landed);
+  drone.sent.clear();
+
+  sut.start(2.0);  // a re-handshake of a landed drone
+  drone.collect(2.0);
+  drone.run_until(3.0);
+
+  EXPECT_EQ(drone.count("command"), 1U);
+  EXPECT_EQ(drone.count("rc 0 0 0 0"), 0U);
 }
 
 TEST(TelloLink, NothingIsSentBeforeStart) {
@@ -117,10 +157,14 @@ TEST(TelloLink, HandshakeIsRetriedThreeTimesThenBacksOff) {
   drone.run_until(4.5);
 
   // attempts at 0, 1, 2 s; failure at 3 s; next handshake at 5 s.
-  ASSERT_EQ(drone.count("command"), 3U);
-  EXPECT_NEAR(drone.sent[0].time_s, 0.0, 1e-9);
-  EXPECT_NEAR(drone.sent[1].time_s, 1.0, 0.011);
-  EXPECT_NEAR(drone.sent[2].time_s, 2.0, 0.011);
+  std::vector<double> command_s;
+  for (const auto& sent : drone.sent) {
+    if (sent.text == "command") command_s.push_back(sent.time_s);
+  }
+  ASSERT_EQ(command_s.size(), 3U);
+  EXPECT_NEAR(command_s[0], 0.0, 1e-9);
+  EXPECT_NEAR(command_s[1], 1.0, 0.011);
+  EXPECT_NEAR(command_s[2], 2.0, 0.011);
   EXPECT_EQ(events_of(sut, LinkEventKind::handshake_failed, log).size(), 1U);
   EXPECT_EQ(sut.phase(), LinkPhase::failed);
   drone.run_until(5.1);

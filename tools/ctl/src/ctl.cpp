@@ -172,11 +172,11 @@ int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Ve
 
 template <class Msg>
 int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, double duration_s) {
-  if (int rc = connect(c)) return rc;
+  dds::StopSignal stop;  // before the participant: its callbacks use these locals
+  dds::install_stop_handlers(stop);
   std::mutex m;
   int seen = 0;
-  dds::StopSignal stop;
-  dds::install_stop_handlers(stop);
+  if (int rc = connect(c)) return rc;
   dds::ReaderCallbacks<Msg> cb;
   cb.on_sample = [&](const Msg& s, const auto&) {
     std::lock_guard lock(m);
@@ -187,6 +187,7 @@ int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, 
   };
   if (auto r = c.participant->make_reader<Msg>(cb); !r) return c.log->error("{}", r.error().message), 1;
   stop.wait_for(std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e9));
+  c.participant.reset();  // no callback may run once the locals it uses are gone
   return 0;
 }
 
@@ -201,6 +202,7 @@ int status(Ctx& c, double wait_s) {
   };
   if (auto r = c.participant->make_reader<msg::UavState>(cb); !r) return c.log->error("{}", r.error().message), 1;
   std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+  c.participant.reset();  // no callback may run once `latest` is gone
   std::lock_guard lock(m);
   std::printf("%-4s %-8s %-10s %-14s %-28s %-24s %-8s %-8s %s\n", "id", "role", "mode", "reason", "position_enu_m",
               "velocity_enu_mps", "misses", "rejected", "neighbours");

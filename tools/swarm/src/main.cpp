@@ -21,11 +21,12 @@ int main(int argc, char** argv) {
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
   app.add_flag("--attach", o.attach, "Start no process: monitor a swarm started elsewhere, send START, record");
+  app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
   CLI11_PARSE(app, argc, argv);
+  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::dds::install_stop_handlers(stop);  // before any thread
   o.plot = !no_plot;
-  flock::dds::StopSignal stop;
-  flock::dds::install_stop_handlers(stop);
   return flock::swarm::run_swarm(o, stop);
 }

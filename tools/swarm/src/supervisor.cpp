@@ -1,7 +1,9 @@
 #include "flock/swarm/supervisor.hpp"
 
+#include "flock/common/dds/run_shell.hpp"
+
 #include <signal.h>
-#include <sys/prctl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
 #include <thread>
 
 namespace flock::swarm {
@@ -36,19 +39,47 @@ bool Supervisor::start(const ChildSpec& spec) {
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    log_->error("cannot fork {}: {}", spec.name, std::strerror(errno));
+  // The child stops with this process (run_shell.hpp): PR_SET_PDEATHSIG cannot be set through
+  // posix_spawn, so the child sets it itself on this variable.
+  std::vector<std::string> env_s;
+  const std::string stop_with = std::string(dds::kStopWithParentEnv) + "=";
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::string_view(*e).starts_with(stop_with)) continue;
+    env_s.emplace_back(*e);
+  }
+  env_s.push_back(stop_with + std::to_string(::getpid()));
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  // "ae": O_APPEND | O_CLOEXEC; the dup2 below gives the child its own inheritable copies.
+  std::FILE* log_file = std::fopen(log_path.c_str(), "ae");
+  if (log_file == nullptr) {
+    log_->error("cannot start {}: cannot open {}: {}", spec.name, log_path, std::strerror(errno));
     return false;
   }
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(127);
-    // <fcntl.h> cannot be used here (its struct flock clashes with namespace flock).
-    if (std::freopen(log_path.c_str(), "a", stdout) != nullptr) ::dup2(STDOUT_FILENO, STDERR_FILENO);
-    ::execv(exe.c_str(), argv.data());
-    ::_exit(127);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_adddup2(&files, ::fileno(log_file), STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&files, ::fileno(log_file), STDERR_FILENO);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  for (int sig : {SIGINT, SIGTERM, SIGPIPE}) sigaddset(&defaults, sig);
+  posix_spawnattr_setsigmask(&attr, &none);  // this process blocks SIGINT/SIGTERM (run_shell.hpp)
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = -1;
+  const int err = ::posix_spawn(&pid, exe.c_str(), &files, &attr, argv.data(), envp.data());
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&files);
+  std::fclose(log_file);
+  if (err != 0) {
+    log_->error("cannot start {}: {}: {}", spec.name, exe, std::strerror(err));
+    return false;
   }
   auto& rec = children_[spec.name];
   rec.spec = spec;

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace flock::swarm {
 namespace {
@@ -30,9 +31,10 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
   return a;
 }
 
-void write_supervisor_json(const std::string& path, const Supervisor& sup, const std::vector<Fault>& faults,
-                           double start_wall_s, bool interrupted) {
-  std::ofstream o(path);
+std::expected<void, std::string> write_supervisor_json(const std::string& path, const Supervisor& sup,
+                                                      const std::vector<Fault>& faults, double start_wall_s,
+                                                      bool interrupted) {
+  std::ostringstream o;
   o << "{\n  \"start_wall_s\": " << fmt::format("{:.4f}", start_wall_s) << ",\n";
   o << "  \"interrupted\": " << (interrupted ? "true" : "false") << ",\n";
   o << "  \"unexpected_exits\": " << sup.unexpected_exits() << ",\n  \"children\": [";
@@ -51,6 +53,32 @@ void write_supervisor_json(const std::string& path, const Supervisor& sup, const
     first = false;
   }
   o << "\n  ]\n}\n";
+  return common::write_file_atomically(path, o.str());
+}
+
+/// An earlier run in `dir` is refused, or with `force` deleted (its logs and status too unless attached).
+std::expected<void, std::string> claim_run_folder(const std::string& dir, bool force, bool attach) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<std::string> earlier;
+  for (const char* f : {"timeseries.csv", "summary.json", "supervisor.json"}) {
+    if (fs::exists(fs::path(dir) / f, ec)) earlier.emplace_back(f);
+  }
+  if (earlier.empty()) return {};
+  if (!force) {
+    return std::unexpected("run folder '" + dir + "' holds an earlier run (" + earlier.front() +
+                           "): choose another --out, or pass --force to replace it");
+  }
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const auto name = entry.path().filename().string();
+    const auto ext = entry.path().extension().string();
+    const bool run_file = name == "timeseries.csv" || name == "summary.json" || name == "supervisor.json" ||
+                          name == "plot.log" || ext == ".png" || ext == ".pdf" || ext == ".svg" || ext == ".tmp";
+    const bool child_dir = !attach && (name == "logs" || name == "status");
+    if (run_file || child_dir) fs::remove_all(entry.path(), ec);
+    if (ec) return std::unexpected("--force: cannot delete '" + entry.path().string() + "': " + ec.message());
+  }
+  return {};
 }
 
 }  // namespace
@@ -88,6 +116,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
     if (f->id < 1 || f->id > o.vehicles) return log->error("fault '{}': no vehicle {}", t, f->id), 2;
     faults.push_back(*f);
   }
+  if (auto claimed = claim_run_folder(o.out_dir, o.force, o.attach); !claimed) return log->error("{}", claimed.error()), 2;
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir + "/logs", ec);
   std::filesystem::create_directories(o.out_dir + "/status", ec);
@@ -103,6 +132,9 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   info.collision_radius_m = preset->mrf.collision_radius_m;
   auto monitor = Monitor::create(*dds_opts, *preset, info);
   if (!monitor) return log->error("monitor: {}", monitor.error().message), 1;
+  if (auto streaming = (*monitor)->recorder().stream_to(o.out_dir); !streaming) {
+    return log->error("{}", streaming.error()), 1;
+  }
 
   Supervisor sup(o.bin_dir.empty() ? self_dir() : o.bin_dir, o.out_dir + "/logs", log);
   const auto base = common_args(o.common);
@@ -149,6 +181,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   const double dt = preset->mrf.period_s;
   double next_sample = start_s;
   double next_print = start_s;
+  bool limiter_csv = true;
   while (!stop.stopped()) {
     const double now = dds::mono_now_s();
     const double t = now - start_s;
@@ -166,6 +199,10 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
     }
     if (now >= next_print) {
       sup.reap();
+      if (!(*monitor)->recorder().flush() && limiter_csv) {
+        limiter_csv = false;
+        log->error("timeseries.csv: a write failed; the run continues, its CSV is incomplete");
+      }
       const auto p = (*monitor)->progress(now);
       std::string modes;
       for (const auto& [m, n] : p.modes) modes += fmt::format(" {} {}", m, n);
@@ -182,10 +219,11 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   for (auto& f : faults) f.done = f.done || f.action == "drop-pose";
 
   const auto extras = (*monitor)->extras();
-  auto written = (*monitor)->recorder().write(o.out_dir, o.plot, extras);
   sup.reap();
   sup.stop_all();
-  write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);
+  auto sup_written = write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);
+  auto written = (*monitor)->recorder().write(o.out_dir, o.plot, extras, interrupted);
+  if (!sup_written) return log->error("cannot write the run folder: {}", sup_written.error()), 1;
   if (!written) return log->error("cannot write the run folder: {}", written.error()), 1;
   const auto& s = *written;
   log->info("run folder {}: order mean {:.3f}, d_min {:.3f} m, unsafe steps {}, latency p50/p99 {:.0f}/{:.0f} us, "

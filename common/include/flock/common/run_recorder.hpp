@@ -4,6 +4,11 @@
 // matplotlib from Debian's python3-matplotlib). The same writer serves flock-experiment and
 // flock-swarm, so both produce the same files with the same keys.
 //
+// With stream_to(dir), timeseries.csv is written as the run goes: every record() appends its rows
+// and the file is flushed at least once per second of t_s (and on flush()), so a killed process
+// leaves every second up to its end on disk. summary.json is written atomically (a temporary file,
+// fsync, rename) and says whether the run was interrupted. Every write is checked.
+//
 // timeseries.csv has one row per (step, vehicle): t_s, id, role, mode, px, py, pz, vx, vy, vz,
 // ux, uy, uz, and the step's metrics (order, d_min_m, d_avg_m, d_max_m, unsafe) repeated on
 // each row of the step, plus the neighbour ids joined by '|'.
@@ -11,7 +16,9 @@
 #include "flock/core/metrics.hpp"
 #include "flock/core/types.hpp"
 
+#include <cstdio>
 #include <expected>
+#include <memory>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,18 +54,25 @@ struct RunSummary {
   double effort_mean_mps2 = 0, effort_std_mps2 = 0, path_length_mean_m = 0;
   double step_time_us_median = 0;
   std::map<std::string, double> extras;  ///< written as extra numeric keys
+  bool interrupted = false;              ///< stopped (signal) before its planned end
 };
 
 class RunRecorder {
  public:
   explicit RunRecorder(RunInfo info);
+  /// Creates `dir` and starts timeseries.csv there (the rows recorded so far, then every new one).
+  std::expected<void, std::string> stream_to(const std::string& dir);
+  /// Pushes the streamed rows to the file; false once a write failed.
+  bool flush();
   /// One sample instant. Vehicles may come in any order; the leader has role kLeader.
   void record(double t_s, const std::vector<RecordedVehicle>& vehicles);
   void add_step_time_us(double us) { step_times_us_.push_back(us); }
   RunSummary summarize() const;
-  /// Creates `dir`, writes timeseries.csv and summary.json; with `plot`, runs the plot script.
+  /// Creates `dir`, completes (or writes) timeseries.csv, writes summary.json atomically; with
+  /// `plot`, then runs the plot script.
   std::expected<RunSummary, std::string> write(const std::string& dir, bool plot,
-                                               const std::map<std::string, double>& extras = {}) const;
+                                               const std::map<std::string, double>& extras = {},
+                                               bool interrupted = false);
   std::size_t steps() const { return times_s_.size(); }
   const core::InstantMetrics& last_metrics() const { return metrics_.back(); }
 
@@ -68,7 +82,17 @@ class RunRecorder {
   std::vector<std::vector<RecordedVehicle>> frames_;
   std::vector<core::InstantMetrics> metrics_;
   std::vector<double> step_times_us_;
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, FileCloser> stream_;
+  std::string stream_dir_;
+  std::string stream_error_;
+  double next_flush_t_s_ = 0.0;
 };
+
+/// Writes `path` through `path.tmp`, fsync and rename: readers see the old file or the whole new one.
+std::expected<void, std::string> write_file_atomically(const std::string& path, const std::string& text);
 
 /// Serialises a summary as JSON with a fixed key order and fixed precision (byte-stable).
 std::string summary_to_json(const RunSummary& s);

@@ -4,8 +4,11 @@
 // the caller to send and log. No sockets, no threads, no logging.
 //
 // Contract:
-// - `command` (SDK mode) goes first, with retries; then `speed <speed_cm_s>` so rc percentages
-//   have a known scale; then the link is ready. A failed handshake is retried after a backoff.
+// - start() sends `rc 0 0 0 0` at once (a drone still in SDK mode from a bridge that died stops
+//   flying its last rc), then `command` (SDK mode), with retries; right after `command` is
+//   acknowledged `rc 0 0 0 0` again, then `speed <speed_cm_s>` so rc percentages have a known
+//   scale; then the link is ready. A failed handshake is retried after a backoff. Both hovers
+//   are sent only while the drone may be airborne (flying, or unknown after a restart).
 // - Commands that expect a reply (command, speed, takeoff, land, emergency) go one at a time,
 //   at least min_command_interval_s apart; each waits for `ok` up to its timeout and is re-sent
 //   up to max_attempts times. Any other reply (`error …`, `unknown command: …`) is surfaced as
@@ -108,6 +111,7 @@ class TelloLink {
 
   void pump(double now_s);
   void send(std::string text, double now_s);
+  void send_hover(double now_s);
   void send_replied(Pending pending, double now_s);
   void complete(bool ok, std::string_view reply, double now_s);
   void emit(LinkEventKind kind, std::string command, std::string detail, double now_s);

@@ -51,6 +51,7 @@ class Monitor {
   Progress progress(double now_s) const;
   std::map<std::string, double> extras() const;
   const common::RunRecorder& recorder() const { return recorder_; }
+  common::RunRecorder& recorder() { return recorder_; }
 
  private:
   struct Seen {

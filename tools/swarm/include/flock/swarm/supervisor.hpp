@@ -1,8 +1,11 @@
 #pragma once
-// Starts the swarm's processes (fork/exec of the binaries next to flock-swarm), redirects each
-// one's stdout/stderr to LOGDIR/NAME.log, and reaps them: a child that exits is reported once,
-// with its exit code or signal, unless the supervisor itself stopped it. Children get SIGTERM when
-// the supervisor dies (PR_SET_PDEATHSIG). stop_all() sends SIGTERM, waits, then SIGKILLs.
+// Starts the swarm's processes (posix_spawn of the binaries next to flock-swarm: no fork of a
+// process whose Fast DDS threads hold locks), redirects each one's stdout/stderr to
+// LOGDIR/NAME.log, and reaps them: a child that exits is reported once, with its exit code or
+// signal, unless the supervisor itself stopped it. A binary that cannot be executed is an error of
+// start(), naming it. Children get SIGTERM when the supervisor dies (FLOCK_STOP_WITH_PARENT_PID,
+// see run_shell.hpp), with default signal dispositions and an empty signal mask. stop_all() sends
+// SIGTERM, waits, then SIGKILLs.
 
 #include <spdlog/logger.h>
 

@@ -3,9 +3,12 @@
 // processes on this host (loopback DDS unless told otherwise), waits until every vehicle
 // publishes its state, sends START, prints progress once a second (time, mode counts, order,
 // d_min), executes scheduled faults (--fault T:kill:ID, T:restart:ID, T:drop-pose:ID), and after
-// --duration seconds (or Ctrl-C) writes the run folder through common::RunRecorder
-// (timeseries.csv, summary.json with deadline_misses, samples_rejected, latency_us_p50/p99,
-// plots), plus supervisor.json (children, exits, faults), then stops every child.
+// --duration seconds (or SIGINT/SIGTERM) stops every child, then writes the run folder through
+// common::RunRecorder: timeseries.csv (streamed during the run, flushed before each progress
+// line), summary.json (atomic; deadline_misses, samples_rejected, latency_us_p50/p99,
+// interrupted), supervisor.json (children, exits, faults), then the plots. An --out folder that
+// holds an earlier run (timeseries.csv, summary.json or supervisor.json) is refused unless
+// --force, which first deletes that run's files.
 
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/dds/run_shell.hpp"
@@ -35,6 +38,7 @@ struct SwarmOptions {
   std::string bin_dir;  ///< empty: next to flock-swarm
   std::vector<std::string> faults;
   std::vector<std::string> agent_args;  ///< extra flags for every agent
+  bool force = false;   ///< --out may hold an earlier run: delete its files first
   bool attach = false;  ///< monitor only: the processes run elsewhere (other hosts, by hand)
 };
 

@@ -1,0 +1,85 @@
+// HoverWatchdog on loopback: a loop that keeps feeding it sends nothing; a loop that stops
+// (issue 9 item 7: "a watchdog thread that hovers every drone if the main loop stalls") gets
+// `rc 0 0 0 0` to every drone within the stall time, again while the stall lasts, and no more
+// once it is fed again.
+
+#include "flock/tello/hover_watchdog.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <thread>
+
+namespace flock::tello {
+namespace {
+
+constexpr std::uint32_t kLoopback = 0x7F000001;
+using Clock = std::chrono::steady_clock;
+
+struct Drone {
+  udp::UdpSocket socket = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
+  std::array<std::byte, 256> buffer{};
+  /// The next datagram within timeout_ms, or "" if none.
+  std::string next(int timeout_ms) {
+    auto got = socket.receive(buffer, timeout_ms).value();
+    if (!got) return "";
+    return std::string(reinterpret_cast<const char*>(buffer.data()), got->bytes);
+  }
+};
+
+TEST(HoverWatchdog, AFedLoopSendsNothing) {
+  Drone a;
+  auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 0.2, 0.5}).value();
+  sut->start();
+  const auto end = Clock::now() + std::chrono::milliseconds(800);
+  while (Clock::now() < end) {
+    sut->feed();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(a.next(0), "");
+  EXPECT_EQ(sut->stalls(), 0U);
+}
+
+TEST(HoverWatchdog, AStalledLoopHoversEveryDroneThenAgainUntilFed) {
+  Drone a;
+  Drone b;
+  constexpr double kStall_s = 0.2;
+  constexpr double kResend_s = 0.3;
+  auto sut =
+      HoverWatchdog::create({{a.socket.local_endpoint(), b.socket.local_endpoint()}, "127.0.0.1", kStall_s, kResend_s})
+          .value();
+  const auto t0 = Clock::now();
+  sut->start();  // and no feed() after it: the loop "hangs"
+
+  EXPECT_EQ(a.next(1000), "rc 0 0 0 0");
+  const double first_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_EQ(b.next(1000), "rc 0 0 0 0");
+  EXPECT_GE(first_s, kStall_s - 0.01);
+  EXPECT_LE(first_s, kStall_s + 0.25);  // a loaded machine's scheduling slack
+  EXPECT_EQ(a.next(1000), "rc 0 0 0 0");  // the stall lasts: hover again
+  EXPECT_EQ(sut->stalls(), 1U);
+
+  const auto end = Clock::now() + std::chrono::milliseconds(200);
+  while (Clock::now() < end) {  // fed again; what was sent before the first feed may still arrive
+    sut->feed();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  while (!a.next(0).empty()) {
+  }
+  for (int i = 0; i < 60; ++i) {
+    sut->feed();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(a.next(0), "");
+  EXPECT_EQ(sut->stalls(), 1U);
+}
+
+TEST(HoverWatchdog, NonPositiveTimesAreRefusedByName) {
+  const auto sut = HoverWatchdog::create({{}, "127.0.0.1", 0.0, 0.5});
+  ASSERT_FALSE(sut.has_value());
+  EXPECT_NE(sut.error().find("stall_after_s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flock::tello
