@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
@@ -80,6 +81,8 @@ void add_lab_options(CLI::App& app, LabOptions& lab) {
   app.add_option("--lab-jump-pose-m", lab.jump_pose_m, "Size of the pose jump")->capture_default_str();
   app.add_option("--lab-jump-pose-s", lab.jump_pose_s, "How long the pose jump lasts (<= 0: for good)")
       ->capture_default_str();
+  app.add_option("--lab-mark-file", lab.mark_file,
+                 "Test hook: once this file exists, record when each vehicle hovers and how far it drifted");
 }
 
 std::expected<FaultAt, std::string> parse_fault_at(std::string_view flag, const std::string& text) {
@@ -224,6 +227,13 @@ void LabNode::on_flight_change(Vehicle& v, tello::EmulatedFlight to, double now_
 
 void LabNode::step(double now_s, double dt_s) {
   const double altitude_m = preset_.scenario.altitude_m;
+  std::error_code ec;
+  if (!mark_t_s_ && !options_.mark_file.empty() && std::filesystem::exists(options_.mark_file, ec)) {
+    mark_t_s_ = wall_s();
+    log_->info("mark file seen: recording hover and drift");
+    status_.set("mark_t_s", *mark_t_s_);
+    for (auto& v : vehicles_) v.position_at_mark_m = v.model->position_m();
+  }
   for (auto& v : vehicles_) {
     const auto flight = lab_.flight(v.id).value_or(tello::EmulatedFlight::landed);
     if (flight != v.flight) on_flight_change(v, flight, now_s);
@@ -261,6 +271,14 @@ void LabNode::step(double now_s, double dt_s) {
       v.rc_changed_t_s = wall_s();
     }
     v.max_speed_mps = std::max(v.max_speed_mps, v.model->velocity_mps().head<2>().norm());
+    if (v.position_at_mark_m && !v.settled_after_mark) {
+      v.drift_after_mark_m =
+          std::max(v.drift_after_mark_m, (v.model->position_m() - *v.position_at_mark_m).head<2>().norm());
+      const bool hover = v.flight == tello::EmulatedFlight::flying && v.rc == tello::kRcHover;
+      if (hover && !v.hover_after_mark_t_s) v.hover_after_mark_t_s = wall_s();
+      v.settled_after_mark =
+          v.hover_after_mark_t_s && (!hover || v.model->velocity_mps().head<2>().norm() < 0.05);
+    }
     if (v.position_at_fault_m) {
       v.drift_after_fault_m = std::max(
           v.drift_after_fault_m, (v.model->position_m() - *v.position_at_fault_m).head<2>().norm());
@@ -401,6 +419,11 @@ void LabNode::write_status(double now_s) {
       status_.set(k + "rc", tello::format_rc(rc));
     }
     if (v.rc_changed_t_s) status_.set(k + "rc_changed_t_s", *v.rc_changed_t_s);
+    if (v.position_at_mark_m) {
+      if (v.hover_after_mark_t_s) status_.set(k + "hover_after_mark_t_s", *v.hover_after_mark_t_s);
+      status_.set(k + "drift_after_mark_m", v.drift_after_mark_m);
+      status_.set(k + "settled_after_mark", v.settled_after_mark ? 1.0 : 0.0);
+    }
     // "after_stop" (the stream stop) and "after_fault" (any fault) name the same measurements.
     for (const std::string suffix : {"stop", "fault"}) {
       if (suffix == "stop" && !natnet_stopped_s_) continue;

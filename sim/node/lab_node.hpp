@@ -18,6 +18,9 @@
 // emulated lab can never talk to a real network. The status file records every flight transition,
 // the smallest distance between any two vehicles, and after a fault when each vehicle started
 // hovering (rc 0 0 0 0) and landing and how far it drifted.
+// Second hook: once mark_file exists (a test creates it as it kills a bridge), it records each
+// vehicle's position, the first time its rc in force is `rc 0 0 0 0`, and the horizontal drift
+// from the mark until the vehicle has settled (speed < 0.05 m/s) or its rc changes again.
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/run_shell.hpp"
@@ -65,6 +68,7 @@ struct LabOptions {
   std::string jump_pose;               ///< "ID@T": ID's pose jumps jump_pose_m east; empty: never
   double jump_pose_m = 1.0;
   double jump_pose_s = 0.0;            ///< how long the jump lasts; <= 0: for good
+  std::string mark_file;               ///< empty: no mark
 };
 
 /// The --emulate-lab flags (all prefixed --lab- except --emulate-lab itself).
@@ -101,6 +105,10 @@ class LabNode {
     tello::RcCommand rc;                          ///< the rc in force at the last step
     std::optional<double> rc_changed_t_s;         ///< wall time the rc in force last changed
     double max_speed_mps = 0.0;
+    std::optional<core::Vec3> position_at_mark_m;
+    std::optional<double> hover_after_mark_t_s;  ///< wall time of the first rc 0 0 0 0 after the mark
+    double drift_after_mark_m = 0.0;             ///< horizontal, from the mark until settled
+    bool settled_after_mark = false;
   };
 
   LabNode(const config::Preset& preset, LabOptions options, double physics_period_s, std::string status_file,
@@ -136,6 +144,7 @@ class LabNode {
   std::optional<std::pair<core::Vec3, double>> frozen_position_m_;  ///< position, yaw (rad) when frozen
   std::mt19937 rng_;
   std::vector<PendingFrame> pending_;
+  std::optional<double> mark_t_s_;  ///< wall time mark_file was seen
   std::uint64_t frames_ = 0;
   std::uint64_t frames_dropped_ = 0;
   std::optional<double> min_separation_m_;             ///< any two vehicles, since every vehicle flew

@@ -12,6 +12,7 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
     lab_pose_jump:135:120
     lab_frozen_body:136:120
     lab_estop:109:120
+    lab_bridge_killed:128:120
   )
   foreach(entry ${FLOCK_LAB_IT_TESTS})
     string(REPLACE ":" ";" parts ${entry})

@@ -56,6 +56,12 @@ tello_args() {
   echo "${a[@]}"
 }
 
+# start_tello_bridge: how start_lab starts flock-tello-bridge (a test may redefine it).
+start_tello_bridge() {
+  # shellcheck disable=SC2046
+  start tello-bridge flock-tello-bridge "${COMMON[@]}" $(tello_args)
+}
+
 # start_lab [EXTRA SIM FLAGS...]: the whole lab, every vehicle on the floor. Vehicles face
 # different ways (72° apart), so the rc mapping with yaw is in the loop. Poses carry Motive-like
 # white noise of LAB_POSE_NOISE_M per axis (a test sets it before sourcing lib.sh; default none).
@@ -70,8 +76,7 @@ start_lab() {
   sleep 0.5
   # shellcheck disable=SC2046
   start mocap-bridge flock-mocap-bridge "${COMMON[@]}" $(mocap_args)
-  # shellcheck disable=SC2046
-  start tello-bridge flock-tello-bridge "${COMMON[@]}" $(tello_args)
+  start_tello_bridge
   start leader flock-leader "${COMMON[@]}" --id 1 --status-file "$RUN/status/leader.json"
   for i in $(seq 2 "$VEHICLES"); do
     start "agent-$i" flock-agent "${COMMON[@]}" --id "$i" --status-file "$RUN/status/agent-$i.json"

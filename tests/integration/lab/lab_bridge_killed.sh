@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# SIGKILL of flock-tello-bridge in flight (issue 9, item 7), the bridge under a restarting
+# supervisor with the shipped systemd unit's policy (Restart=always, its RestartSec): every
+# emulated Tello is hovering (its rc in force `rc 0 0 0 0`) within 2 s of the kill and drifts less
+# than 0.3 m from where it was at the kill until it has settled (or flies the agents' commands
+# again). A real Tello keeps flying its last rc until its own 15 s auto-land (the emulator does too).
+source "$(dirname "$0")/lib.sh" "$@"
+UNIT="$SRC/tello_bridge/systemd/flock-tello-bridge.service"
+[ -r "$UNIT" ] || fail "no systemd unit at $UNIT"
+grep -qx "Restart=always" "$UNIT" || fail "$UNIT does not say Restart=always"
+RESTART_S=$(python3 - "$UNIT" <<'PY'
+import re, sys
+m = re.search(r"^RestartSec=(\d+(?:\.\d+)?)(ms|s)?$", open(sys.argv[1]).read(), re.M)
+print(float(m.group(1)) / (1000.0 if m.group(2) == "ms" else 1.0) if m else "none")
+PY
+)
+[ "$RESTART_S" != "none" ] || fail "$UNIT has no RestartSec"
+MARK="$WORK/mark"
+STOP="$WORK/stop-supervisor"
+# The supervisor: systemd's Restart=always, RestartSec, in a shell loop (one log per start).
+start_tello_bridge() {
+  (
+    n=0
+    while [ ! -e "$STOP" ]; do
+      n=$((n + 1))
+      # shellcheck disable=SC2046
+      "$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-$n.log" 2>&1 &
+      echo $! > "$WORK/bridge.pid"
+      wait $! || true
+      sleep "$RESTART_S"
+    done
+  ) &
+  PID[tello-supervisor]=$!
+}
+stop_supervisor() {
+  touch "$STOP"
+  [ -r "$WORK/bridge.pid" ] && kill "$(cat "$WORK/bridge.pid")" 2>/dev/null || true
+  cleanup
+}
+trap stop_supervisor EXIT
+
+start_lab --lab-mark-file "$MARK"
+takeoff
+"$BIN/flock-swarm" --attach --vehicles "$VEHICLES" --duration 16 --out "$RUN" --no-plot "${COMMON[@]}" \
+  > "$WORK/swarm.out" 2>&1 &
+SWARM=$!
+sleep 7
+py "'in flight before the kill: ' + ', '.join(sim['vehicle_%d_rc' % i] for i in range(1, $VEHICLES + 1))"
+check "sum(sim['vehicle_%d_rc' % i] != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1)) >= $VEHICLES - 1" \
+      "the drones fly the agents' commands before the kill (not already hovering)"
+touch "$MARK"
+kill -KILL "$(cat "$WORK/bridge.pid")"
+KILL_T=$(date +%s.%N)
+IDS="range(1, $VEHICLES + 1)"
+wait_for "all(sim.get('vehicle_%d_settled_after_mark' % i) == 1 for i in $IDS)" 10 "every drone hovered and settled"
+py "'MEASURED (bridge SIGKILL, restart after %.2f s): hover after ' % $RESTART_S + ', '.join('%.2f' % (sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T) for i in $IDS) + ' s; drift ' + ', '.join('%.3f' % sim['vehicle_%d_drift_after_mark_m' % i] for i in $IDS) + ' m'"
+check "all(sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T <= 2.0 for i in $IDS)" "every drone hovers (rc 0 0 0 0) within 2 s of the kill"
+check "all(sim['vehicle_%d_drift_after_mark_m' % i] < 0.3 for i in $IDS)" "every drone drifts less than 0.3 m"
+wait "$SWARM" || fail "flock-swarm --attach exited $?"
+sleep 0.6  # status files are rewritten twice a second
+check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone"
+check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies"
+check "all(sim['vehicle_%d_auto_landings' % i] == 0 for i in $IDS)" "no Tello auto-landed"
+check "all(sim['vehicle_%d_z_m' % i] > 0.5 for i in $IDS)" "every vehicle at flight altitude"
+check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.35 * 1.2 for i in $IDS)" "no vehicle ever flew faster than v_max (+20 %)"
+check "s['unsafe_steps'] == 0 and s['d_min_m'] >= 0.2" "no unsafe step and d_min >= 0.2 m through the kill and the restart"
