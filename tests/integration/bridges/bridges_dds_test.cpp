@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <csignal>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -284,11 +286,14 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   fake.join();
 
   const auto heard = tello.heard();
-  ASSERT_FALSE(heard.empty());
-  EXPECT_EQ(heard[0], "command");
-  EXPECT_EQ(heard[1], "speed 50");
-  EXPECT_TRUE(tello.has("takeoff"));
-  EXPECT_TRUE(tello.has("rc 0 0 0 0")) << "watchdog hover after the commands stopped";
+  ASSERT_GE(heard.size(), 4U);
+  EXPECT_EQ(heard[0], "rc 0 0 0 0") << "a (re)started bridge hovers every drone first";
+  EXPECT_EQ(heard[1], "command");
+  EXPECT_EQ(heard[2], "rc 0 0 0 0") << "and again once SDK mode is acknowledged";
+  EXPECT_EQ(heard[3], "speed 50");
+  const auto takeoff_sent = std::find(heard.begin(), heard.end(), "takeoff");
+  ASSERT_NE(takeoff_sent, heard.end());
+  EXPECT_NE(std::find(takeoff_sent, heard.end(), "rc 0 0 0 0"), heard.end()) << "watchdog hover after the commands stopped";
   EXPECT_TRUE(tello.has("land")) << "watchdog land 1 s after the commands stopped";
   EXPECT_DOUBLE_EQ(battery.load(), 83.0);
   EXPECT_EQ(sut.stop(), 0);

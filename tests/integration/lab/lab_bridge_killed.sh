@@ -48,9 +48,10 @@ sleep 7
 py "'in flight before the kill: ' + ', '.join(sim['vehicle_%d_rc' % i] for i in range(1, $VEHICLES + 1))"
 check "sum(sim['vehicle_%d_rc' % i] != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1)) >= $VEHICLES - 1" \
       "the drones fly the agents' commands before the kill (not already hovering)"
+BRIDGE_PID=$(cat "$WORK/bridge.pid")
+KILL_T=$(date +%s.%N)  # taken before the kill: the times measured from it are upper bounds
 touch "$MARK"
-kill -KILL "$(cat "$WORK/bridge.pid")"
-KILL_T=$(date +%s.%N)
+kill -KILL "$BRIDGE_PID"
 IDS="range(1, $VEHICLES + 1)"
 wait_for "all(sim.get('vehicle_%d_settled_after_mark' % i) == 1 for i in $IDS)" 10 "every drone hovered and settled"
 py "'MEASURED (bridge SIGKILL, restart after %.2f s): hover after ' % $RESTART_S + ', '.join('%.2f' % (sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T) for i in $IDS) + ' s; drift ' + ', '.join('%.3f' % sim['vehicle_%d_drift_after_mark_m' % i] for i in $IDS) + ' m'"
