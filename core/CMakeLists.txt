@@ -11,6 +11,7 @@ add_library(flock_core STATIC
   src/metrics.cpp
   src/leader_path.cpp
   src/lost_vehicles.cpp
+  src/separation_guard.cpp
   src/velocity_estimator.cpp
   src/jog.cpp
 )

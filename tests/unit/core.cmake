@@ -7,6 +7,7 @@ add_executable(unit_core
   core/test_runner.cpp
   core/test_number_parse.cpp
   core/test_lost_vehicles.cpp
+  core/test_separation_guard.cpp
   core/test_velocity_estimator.cpp
   core/test_jog.cpp
 )

@@ -3,11 +3,13 @@
 // (or the experiment runner) tracks it. Paths start after a hold time during which the leader
 // stays at its start point. Units: m, s, m/s.
 
+#include "flock/core/separation_guard.hpp"
 #include "flock/core/types.hpp"
 
 #include <expected>
 #include <memory>
 #include <string>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -49,8 +51,13 @@ struct LeaderCommand {
   /// turned into a predicted lunge of a metre toward the followers ahead of it.
   Vec3 input_mps2 = Vec3::Zero();
 };
+/// `passive_positions_m`: airframes that cannot get out of the way (lost, hovering blind, landing,
+/// motors off, waiting); the command's closing speed toward each is limited by `guard`
+/// (separation_guard.hpp) before the reported input is derived from it, so followers predict the
+/// leader as it really flies. Empty (the in-process runner, a healthy swarm): no effect.
 LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, const Vec3& velocity_mps,
-                                double gain_per_s, double max_speed_mps, double lead_s);
+                                double gain_per_s, double max_speed_mps, double lead_s,
+                                std::span<const Vec3> passive_positions_m = {}, const SeparationGuard& guard = {});
 
 /// Waypoint file: one "x y [z]" per line in metres; '#' starts a comment. Errors name the line.
 std::expected<std::vector<Vec3>, std::string> parse_waypoints(std::string_view text);
