@@ -374,7 +374,9 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   const bool guided = action == dds::Action::kFlock || (action == dds::Action::kHoldSeparated && !options_.leader);
   if (guided) {
     if (!guided_) guidance_->on_resume(self, now_s);
-    const auto g = guidance_->step(self, others, true, now_s, dt_s_);
+    const std::vector<core::Vec3> passive = options_.leader ? passive_airframes_locked(now_s, planar)
+                                                            : std::vector<core::Vec3>{};
+    const auto g = guidance_->step(self, others, passive, true, now_s, dt_s_);
     if (g.valid) {
       v = g.velocity_cmd_mps;
       u = g.input_mps2;
@@ -394,6 +396,25 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   if (planar) v.z() = 0.0;
   last_input_mps2_ = u;
   return outgoing_locked(v, u, neighbours, pose_triggered);
+}
+
+std::vector<core::Vec3> AgentNode::passive_airframes_locked(double now_s, bool planar) const {
+  std::vector<core::Vec3> out;
+  for (const auto& [id, o] : others_) {
+    core::OtherVehicle known;
+    known.last_state = dds::to_core(o.state, planar);
+    known.state_fresh = o.alive && now_s - o.rx_s <= preset_.failsafe.neighbour_timeout_s;
+    known.last_flight = dds::reported_flight(o.state);
+    if (auto p = other_pose_m_.find(id); p != other_pose_m_.end()) known.latest_pose_position_m = p->second;
+    // Flocking and holding followers steer clear of the leader themselves; these do not.
+    const bool passive = !known.state_fresh || known.last_flight != core::ReportedFlight::kNominal ||
+                         o.state.mode() == msg::MODE_WAITING;
+    if (!passive || core::known_on_ground(known)) continue;
+    core::Vec3 position_m = known.latest_pose_position_m.value_or(known.last_state.position_m);
+    if (planar) position_m.z() = 0.0;
+    out.push_back(position_m);
+  }
+  return out;
 }
 
 void AgentNode::publish(std::optional<Outgoing> out) {

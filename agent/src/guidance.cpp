@@ -12,7 +12,7 @@ class FollowerGuidance final : public Guidance {
       : controller_(std::move(c)), k_(k), radius_(radius), leader_within_k_(leader_within_k) {}
 
   GuidanceOutput step(const core::VehicleState& self, std::span<const core::VehicleState> others,
-                      bool with_leader, double, double dt_s) override {
+                      std::span<const core::Vec3>, bool with_leader, double, double dt_s) override {
     const auto sel = core::select_neighbours(self, others, k_, radius_, leader_within_k_);
     std::optional<core::VehicleState> leader;
     if (with_leader && sel.has_leader) leader = sel.leader;
@@ -35,8 +35,9 @@ class FollowerGuidance final : public Guidance {
 
 class LeaderGuidance final : public Guidance {
  public:
-  LeaderGuidance(std::unique_ptr<core::LeaderPath> path, double gain, double v_max, double lead_s)
-      : path_(std::move(path)), gain_(gain), v_max_(v_max), lead_s_(lead_s) {}
+  LeaderGuidance(std::unique_ptr<core::LeaderPath> path, double gain, double v_max, double lead_s,
+                 core::SeparationGuard guard)
+      : path_(std::move(path)), gain_(gain), v_max_(v_max), lead_s_(lead_s), guard_(guard) {}
 
   void on_resume(const core::VehicleState& self, double now_s) override {
     last_s_ = now_s;
@@ -47,8 +48,8 @@ class LeaderGuidance final : public Guidance {
     }
   }
 
-  GuidanceOutput step(const core::VehicleState& self, std::span<const core::VehicleState>, bool, double now_s,
-                      double dt_s) override {
+  GuidanceOutput step(const core::VehicleState& self, std::span<const core::VehicleState>,
+                      std::span<const core::Vec3> passive_positions_m, bool, double now_s, double dt_s) override {
     if (!anchored_) on_resume(self, now_s);
     path_time_s_ += std::clamp(now_s - last_s_, 0.0, 2.0 * dt_s);
     last_s_ = now_s;
@@ -58,7 +59,7 @@ class LeaderGuidance final : public Guidance {
     core::Vec3 ref_velocity = ref.velocity_mps;
     ref_velocity.z() = 0.0;
     const auto c = core::track_leader_path({target, ref_velocity}, self.position_m, self.velocity_mps, gain_,
-                                           v_max_, lead_s_ > 0.0 ? lead_s_ : dt_s);
+                                           v_max_, lead_s_ > 0.0 ? lead_s_ : dt_s, passive_positions_m, guard_);
     GuidanceOutput g;
     g.velocity_cmd_mps = c.velocity_cmd_mps;
     g.input_mps2 = c.input_mps2;
@@ -68,6 +69,7 @@ class LeaderGuidance final : public Guidance {
  private:
   std::unique_ptr<core::LeaderPath> path_;
   double gain_, v_max_, lead_s_;
+  core::SeparationGuard guard_;
   bool anchored_ = false;
   core::Vec3 offset_ = core::Vec3::Zero();
   double path_time_s_ = 0.0;
@@ -88,8 +90,12 @@ std::expected<std::unique_ptr<Guidance>, std::string> make_leader_guidance(const
                                                                            double gain) {
   auto path = core::make_path(preset.scenario.path);
   if (!path) return std::unexpected("leader path: " + path.error());
+  // The leader stops closing in on a passive airframe 10 cm beyond the collision distance 2·r_coll,
+  // and approaches it at most at (gap beyond that)/1 s: at 0.2 m/s that starts 0.2 m further out,
+  // which covers the Tello model's 0.3 s delay + 0.35 s lag (about 0.13 m at 0.2 m/s).
+  const core::SeparationGuard guard{2.0 * preset.mrf.collision_radius_m + 0.1, 1.0};
   return std::make_unique<LeaderGuidance>(std::move(*path), gain, preset.mrf.max_speed_mps,
-                                          preset.mrf.command_lead_s);
+                                          preset.mrf.command_lead_s, guard);
 }
 
 }  // namespace flock::agent

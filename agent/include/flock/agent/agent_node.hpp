@@ -73,6 +73,9 @@ class AgentNode {
   AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
+  /// Positions of the other airframes that cannot get out of the way: state lost, or reporting
+  /// HOLD without a pose, LANDING, EMERGENCY or WAITING; none known to be on the ground.
+  std::vector<core::Vec3> passive_airframes_locked(double now_s, bool planar) const;
   void on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info);
   void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);

@@ -27,8 +27,12 @@ class Guidance {
   virtual ~Guidance() = default;
   /// `others`: fresh states of the other vehicles (any order, leader included if known).
   /// `with_leader` false: hold, i.e. keep separation but do not travel with the leader.
+  /// `passive_positions_m`: airframes that cannot get out of the way (lost, hovering blind, landing,
+  /// motors off, waiting). The followers' controllers see them in `others`; the leader, which no
+  /// potential steers, limits its closing speed toward them (core/separation_guard.hpp).
   virtual GuidanceOutput step(const core::VehicleState& self, std::span<const core::VehicleState> others,
-                              bool with_leader, double now_s, double dt_s) = 0;
+                              std::span<const core::Vec3> passive_positions_m, bool with_leader, double now_s,
+                              double dt_s) = 0;
   /// Flying under guidance resumed after a pause (HOLD, start).
   virtual void on_resume(const core::VehicleState& /*self*/, double /*now_s*/) {}
 };
@@ -37,7 +41,8 @@ class Guidance {
 std::expected<std::unique_ptr<Guidance>, std::string> make_follower_guidance(const config::Preset& preset,
                                                                              const std::string& controller);
 
-/// Leader: v* = v_ref + gain·(p_ref − p), cut to v_max, where the reference is the preset's path,
+/// Leader: v* = v_ref + gain·(p_ref − p), cut to v_max, its closing speed toward passive airframes
+/// limited (stop at 2·r_coll + 0.1 m, τ = 1 s), where the reference is the preset's path,
 /// run on its own clock that only advances while flying under guidance, and anchored at the
 /// position where the leader first starts (a restarted leader continues from where it is).
 std::expected<std::unique_ptr<Guidance>, std::string> make_leader_guidance(const config::Preset& preset,
