@@ -128,7 +128,10 @@ TEST(BridgesDds, MocapBridgePublishesEnuPosesFromNatNetFrames) {
   auto motive = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
   auto sut_args = std::vector<std::string>{FLOCK_MOCAP_BRIDGE_EXE, "--server-ip", "127.0.0.1", "--local-ip", "127.0.0.1",
                                            "--command-port", std::to_string(motive.local_endpoint().port),
-                                           "--unicast", "--body", "2:3"};
+                                           "--unicast", "--body", "2:3",
+                                           // One real frame replayed: its body never moves, which the
+                                           // bridge would report as frozen after 0.25 s (0 = off).
+                                           "--frozen-body-s", "0"};
   for (auto& f : common_flags()) sut_args.push_back(f);
   auto dds = participant("bridges-test-mocap");
   ASSERT_TRUE(dds);
@@ -265,8 +268,12 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   bool took_off = false;
   const double end = now_s() + 20.0;
   double next_takeoff_s = 0.0;
-  while (now_s() < end && !tello.has("rc 50 0 0 0")) {
+  // The mission reader is volatile: a TAKEOFF written before the bridge matched is not replayed,
+  // so it is re-sent until the drone hears it, and the velocity commands flow until rc follows.
+  while (now_s() < end && !(took_off && tello.has("rc 50 0 0 0"))) {
     if (!took_off && now_s() >= next_takeoff_s) {
+      // A re-sent mission is a new one: the next seq of this writer (a repeated seq is a duplicate).
+      takeoff.seq(takeoff.seq() + 1);
       takeoff.stamp_ns(dds::wall_now_ns());
       (void)mission.write(takeoff);
       next_takeoff_s = now_s() + 1.0;
@@ -276,6 +283,7 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
     (void)velocity.write(v);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  ASSERT_TRUE(took_off) << "no takeoff within 20 s";
   ASSERT_TRUE(tello.has("rc 50 0 0 0")) << "no rc 50 0 0 0 within 20 s";
   const double silent_from = now_s();
   while (now_s() < silent_from + 3.0 && !tello.has("land")) {
