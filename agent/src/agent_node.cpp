@@ -28,6 +28,7 @@ AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::un
       rejects_(log_),
       status_(options_.status_file),
       machine_(preset.failsafe, !options_.leader),
+      state_loss_(preset.failsafe.link_window_s),
       dt_s_(preset.mrf.period_s),
       obstacle_range_m_(preset.mrf.desired_distance_m()) {}
 
@@ -191,6 +192,7 @@ void AgentNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
     others_.emplace(s.id(), Other{s, now, info.publication_handle, true, false});
     log_->debug("vehicle {} seen", s.id());
   }
+  state_loss_.on_sample(s.id(), s.control_seq(), now);
   if (s.role() == msg::ROLE_LEADER) leader_rx_s_ = now;
 }
 
@@ -212,6 +214,7 @@ bool AgentNode::commanding_locked(double now_s) const {
 dds::Freshness AgentNode::freshness(double now_s) const {
   dds::Freshness f;
   if (pose_) f.pose_age_s = now_s - pose_rx_s_;
+  f.state_loss_fraction = state_loss_.loss_fraction(now_s);
   for (const auto& [id, o] : others_) {
     if (o.state.role() == msg::ROLE_LEADER) {
       // A leader that hovers without its pose, lands or stopped its motors leads nowhere: lost.
@@ -240,6 +243,23 @@ void AgentNode::log_transition(const dds::Transition& t, double now_s) {
                (now_s - pose_rx_s_) * 1e3, preset_.failsafe.land_after_s);
   }
   if (t.to == dds::Mode::kLanding && t.reason == dds::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
+  if (t.reason == dds::Reason::kLinkDegraded && t.from != t.to) {
+    const double loss = state_loss_.loss_fraction(now_s).value_or(0.0);
+    const auto& fs = preset_.failsafe;
+    if (t.to == dds::Mode::kHold) {
+      status_.set("link_degraded_hold_t_s", w);
+      status_.set("link_degraded_hold_loss_fraction", loss);
+      log_->warn("link degraded: {:.0f} % of the other vehicles' state samples lost over the last {:.1f} s (hold "
+                 "above {:.0f} %); holding, landing in {:.1f} s unless it recovers to {:.0f} %",
+                 loss * 100, fs.link_window_s, fs.link_hold_loss_fraction * 100, fs.link_land_after_s,
+                 fs.link_resume_loss_fraction * 100);
+    } else if (t.to == dds::Mode::kLanding) {
+      status_.set("link_degraded_landing_t_s", w);
+      log_->warn("link still degraded after {:.1f} s: {:.0f} % of the state samples lost; landing",
+                 fs.link_land_after_s, loss * 100);
+    }
+  }
+
   // When the hold began: a pose-lost blip inside it (HOLD -> HOLD) does not restart it.
   if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kLeaderLost && t.from != dds::Mode::kHold) {
     status_.set("leader_lost_hold_t_s", w);
@@ -274,7 +294,9 @@ void AgentNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInfo&
 
 std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pose_triggered) {
   ++steps_;
-  if (auto t = machine_.update(now_s, freshness(now_s))) log_transition(*t, now_s);
+  const dds::Freshness fresh = freshness(now_s);
+  if (fresh.state_loss_fraction) state_loss_max_ = std::max(state_loss_max_, *fresh.state_loss_fraction);
+  if (auto t = machine_.update(now_s, fresh)) log_transition(*t, now_s);
   if (!pose_) return std::nullopt;  // nothing known about ourselves yet: stay silent
   if (now_s - pose_rx_s_ > preset_.failsafe.pose_timeout_s) {
     // Pose lost: nothing measures our motion any more, so no velocity is claimed.
@@ -469,6 +491,8 @@ void AgentNode::write_status() {
   status_.set("steps", static_cast<double>(steps_));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
+  status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(-1.0));
+  status_.set("state_loss_fraction_max", state_loss_max_);
   for (auto r : {dds::RejectReason::kNotFinite, dds::RejectReason::kOutOfRange, dds::RejectReason::kBadId,
                  dds::RejectReason::kDuplicateId}) {
     status_.set("rejected_" + std::string(dds::to_string(r)), static_cast<double>(rejects_.count(r)));

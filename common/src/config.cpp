@@ -240,6 +240,10 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
       {"failsafe.leader_timeout_s", real(fs.leader_timeout_s)},
       {"failsafe.neighbour_timeout_s", real(fs.neighbour_timeout_s)},
       {"failsafe.command_timeout_s", real(fs.command_timeout_s)},
+      {"failsafe.link_window_s", real(fs.link_window_s)},
+      {"failsafe.link_hold_loss_fraction", real(fs.link_hold_loss_fraction)},
+      {"failsafe.link_resume_loss_fraction", real(fs.link_resume_loss_fraction)},
+      {"failsafe.link_land_after_s", real(fs.link_land_after_s)},
   };
   for (const auto& [key, entry] : table) {
     auto it = keys.find(key);
@@ -273,9 +277,18 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
                                  {"failsafe.land_after_s", fs.land_after_s},
                                  {"failsafe.leader_timeout_s", fs.leader_timeout_s},
                                  {"failsafe.neighbour_timeout_s", fs.neighbour_timeout_s},
-                                 {"failsafe.command_timeout_s", fs.command_timeout_s}}) {
+                                 {"failsafe.command_timeout_s", fs.command_timeout_s},
+                                 {"failsafe.link_window_s", fs.link_window_s},
+                                 {"failsafe.link_land_after_s", fs.link_land_after_s}}) {
     if (!(val > 0 && val < 60)) return fail(origin, line_of(key), std::string(key) + " must be in (0, 60) s");
   }
+  for (const auto& [key, val] : {std::pair{"failsafe.link_hold_loss_fraction", fs.link_hold_loss_fraction},
+                                 {"failsafe.link_resume_loss_fraction", fs.link_resume_loss_fraction}}) {
+    if (!(val > 0 && val <= 1)) return fail(origin, line_of(key), std::string(key) + " must be in (0, 1]");
+  }
+  if (!(fs.link_resume_loss_fraction < fs.link_hold_loss_fraction))
+    return fail(origin, line_of("failsafe.link_resume_loss_fraction"),
+                "failsafe.link_resume_loss_fraction must be below failsafe.link_hold_loss_fraction");
   if (!waypoints_file.empty()) {
     std::filesystem::path wp(waypoints_file);
     if (wp.is_relative() && origin != "<text>") wp = std::filesystem::path(std::string(origin)).parent_path() / wp;

@@ -12,7 +12,7 @@ set(FLOCK_DDS_IT_TESTS
   duplicate_id:60
   qos_mismatch:60
   leader_pose_loss:140
-  sample_loss:150
+  sample_loss:200
   estop_clock_skew:90
   arming_and_bad_mode:60
   swarm_killed:90
@@ -29,8 +29,3 @@ foreach(entry ${FLOCK_DDS_IT_TESTS})
   set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
 endforeach()
 
-# dds_sample_loss (issue 9 item 13: nothing unsafe at 10 % loss) does not hold reliably yet:
-# measured d_min 0.242 m on a quiet machine, 0.200 m with 16 unsafe steps under load (see
-# docs/robustness.md). Disabled until the agent's failsafe covers neighbour-state loss; delete the
-# next line to run it.
-set_tests_properties(dds_sample_loss PROPERTIES DISABLED TRUE)

@@ -37,6 +37,7 @@ msg::MissionKind to_msg(Mission m) { return static_cast<msg::MissionKind>(static
 
 static_assert(static_cast<int>(msg::MODE_EMERGENCY) == static_cast<int>(Mode::kEmergency));
 static_assert(static_cast<int>(msg::REASON_EMERGENCY_STOP) == static_cast<int>(Reason::kEmergencyStop));
+static_assert(static_cast<int>(msg::REASON_LINK_DEGRADED) == static_cast<int>(Reason::kLinkDegraded));
 static_assert(static_cast<int>(msg::MISSION_JOG) == static_cast<int>(Mission::kJog));
 
 }  // namespace flock::dds

@@ -21,6 +21,7 @@ std::string_view to_string(Reason r) {
     case Reason::kLeaderLost: return "leader-lost";
     case Reason::kPoseLost: return "pose-lost";
     case Reason::kEmergencyStop: return "emergency-stop";
+    case Reason::kLinkDegraded: return "link-degraded";
   }
   return "?";
 }
@@ -46,6 +47,38 @@ bool ModeMachine::pose_lost(const Freshness& f) const {
 
 bool ModeMachine::leader_lost(const Freshness& f) const {
   return needs_leader_ && (!f.leader_age_s || *f.leader_age_s > params_.leader_timeout_s);
+}
+
+bool ModeMachine::link_degraded(const Freshness& f) const {
+  return f.state_loss_fraction && *f.state_loss_fraction > params_.link_hold_loss_fraction;
+}
+
+bool ModeMachine::link_recovered(const Freshness& f) const {
+  return !f.state_loss_fraction || *f.state_loss_fraction <= params_.link_resume_loss_fraction;
+}
+
+void SampleLossWindow::on_sample(std::uint32_t stream, std::uint64_t seq, double now_s) {
+  while (!events_.empty() && events_.front().t_s <= now_s - window_s_) events_.pop_front();
+  std::uint64_t lost = 0;
+  if (auto it = last_.find(stream); it != last_.end()) {
+    if (seq == it->second.seq) return;  // a repeat of the latest sample
+    if (seq > it->second.seq && now_s - it->second.rx_s <= window_s_) lost = seq - it->second.seq - 1;
+  }
+  last_[stream] = Last{seq, now_s};
+  events_.push_back(Event{now_s, lost});
+}
+
+std::optional<double> SampleLossWindow::loss_fraction(double now_s, int min_expected) const {
+  std::uint64_t received = 0;
+  std::uint64_t lost = 0;
+  for (const auto& e : events_) {
+    if (e.t_s <= now_s - window_s_) continue;
+    ++received;
+    lost += e.lost;
+  }
+  const std::uint64_t expected = received + lost;
+  if (expected == 0 || expected < static_cast<std::uint64_t>(min_expected)) return std::nullopt;
+  return static_cast<double>(lost) / static_cast<double>(expected);
 }
 
 bool ModeMachine::airborne() const {
@@ -135,6 +168,19 @@ std::optional<Transition> ModeMachine::update(double now_s, const Freshness& fre
         }
         return std::nullopt;
       }
+      if (reason_ == Reason::kLinkDegraded) {
+        if (!fresh.pose_age_s || pose_lost(fresh)) break;  // pose lost: hover first, as anywhere
+        if (link_recovered(fresh)) {
+          go(Mode::kFlocking, Reason::kNone, now_s);
+          auto again = update(now_s, fresh);
+          return again ? again : std::optional<Transition>(Transition{Mode::kHold, Mode::kFlocking, Reason::kNone});
+        }
+        if (now_s - link_hold_s_ >= params_.link_land_after_s) {
+          started_ = false;
+          return go(Mode::kLanding, Reason::kLinkDegraded, now_s);
+        }
+        return std::nullopt;
+      }
       break;
     case Mode::kWaiting:
     case Mode::kFlocking:
@@ -149,6 +195,11 @@ std::optional<Transition> ModeMachine::update(double now_s, const Freshness& fre
   if (mode_ == Mode::kWaiting && started_) {
     return go(leader_lost(fresh) ? Mode::kHold : Mode::kFlocking,
               leader_lost(fresh) ? Reason::kLeaderLost : Reason::kNone, now_s);
+  }
+  if ((mode_ == Mode::kFlocking || (mode_ == Mode::kHold && reason_ == Reason::kLeaderLost)) &&
+      link_degraded(fresh)) {
+    link_hold_s_ = now_s;
+    return go(Mode::kHold, Reason::kLinkDegraded, now_s);
   }
   if (mode_ == Mode::kFlocking && leader_lost(fresh)) {
     return go(Mode::kHold, Reason::kLeaderLost, now_s);

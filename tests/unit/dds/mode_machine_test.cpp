@@ -167,5 +167,123 @@ TEST(ModeMachine, StartDuringPoseLossResumesFlockingWhenThePoseReturns) {
   EXPECT_EQ(sut.mode(), Mode::kFlocking);
 }
 
+// Link degradation (issue 9 item 13): hold above link_hold_loss_fraction of the state samples
+// lost, land link_land_after_s later if it persists, resume at or below link_resume_loss_fraction.
+constexpr double kHoldLoss = 0.2;
+constexpr double kResumeLoss = 0.15;
+constexpr double kLinkLandAfter_s = 3.0;
+
+config::FailsafeParams link_params() {
+  config::FailsafeParams p = params();
+  p.link_hold_loss_fraction = kHoldLoss;
+  p.link_resume_loss_fraction = kResumeLoss;
+  p.link_land_after_s = kLinkLandAfter_s;
+  return p;
+}
+
+Freshness lossy(double loss) { return {0.0, 0.0, loss}; }
+
+TEST(ModeMachine, TenPercentStateLossKeepsFlocking) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  for (double t = 0.05; t < 10.0; t += 0.05) sut.update(t, lossy(0.10));
+  EXPECT_EQ(sut.mode(), Mode::kFlocking);
+  sut.update(10.0, lossy(kHoldLoss));
+  EXPECT_EQ(sut.mode(), Mode::kFlocking) << "exactly the threshold is not above it";
+}
+
+TEST(ModeMachine, ThirtyPercentStateLossHoldsThenLandsAfterLinkLandAfter) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  auto t = sut.update(1.0, lossy(0.30));
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->from, Mode::kFlocking);
+  EXPECT_EQ(t->to, Mode::kHold);
+  EXPECT_EQ(t->reason, Reason::kLinkDegraded);
+  EXPECT_EQ(sut.action(), Action::kHoldSeparated) << "a link hold keeps separation";
+  EXPECT_FALSE(sut.update(3.9, lossy(0.30)));
+  EXPECT_EQ(sut.mode(), Mode::kHold);
+  t = sut.update(4.0, lossy(0.30));
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->to, Mode::kLanding);
+  EXPECT_EQ(t->reason, Reason::kLinkDegraded);
+  sut.update(7.0, lossy(0.30));
+  EXPECT_EQ(sut.mode(), Mode::kLanded);
+}
+
+TEST(ModeMachine, LinkHoldResumesOnlyBelowTheResumeFraction) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  sut.update(1.0, lossy(0.25));
+  ASSERT_EQ(sut.reason(), Reason::kLinkDegraded);
+  sut.update(1.5, lossy(0.18));
+  EXPECT_EQ(sut.mode(), Mode::kHold) << "between resume and hold fractions: still holding";
+  sut.update(2.0, lossy(0.10));
+  EXPECT_EQ(sut.mode(), Mode::kFlocking);
+  EXPECT_EQ(sut.reason(), Reason::kNone);
+  sut.update(2.5, lossy(0.25));
+  ASSERT_EQ(sut.reason(), Reason::kLinkDegraded);
+  sut.update(5.4, lossy(0.25));
+  EXPECT_EQ(sut.mode(), Mode::kHold) << "the landing timer restarts with the new hold at 2.5 s";
+}
+
+TEST(ModeMachine, UnknownLossNeverHolds) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  for (double t = 0.05; t < 10.0; t += 0.05) sut.update(t, fresh());
+  EXPECT_EQ(sut.mode(), Mode::kFlocking);
+}
+
+TEST(ModeMachine, LeaderLostHoldBecomesLinkHoldUnderLoss) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  sut.update(1.0, {0.0, 1.0});
+  ASSERT_EQ(sut.reason(), Reason::kLeaderLost);
+  sut.update(1.1, {0.0, 1.0, 0.5});
+  EXPECT_EQ(sut.reason(), Reason::kLinkDegraded);
+  sut.update(4.2, {0.0, 1.0, 0.5});
+  EXPECT_EQ(sut.mode(), Mode::kLanding);
+}
+
+TEST(ModeMachine, PoseLossDuringALinkHoldHoversAndReturnsToTheLinkHold) {
+  ModeMachine sut(link_params(), true, kLanding_s);
+  sut.on_mission(Mission::kStart, 0.0, fresh());
+  sut.update(1.0, lossy(0.3));
+  sut.update(1.2, {0.2, 0.0, 0.3});
+  EXPECT_EQ(sut.reason(), Reason::kPoseLost);
+  EXPECT_EQ(sut.action(), Action::kHover);
+  sut.update(1.3, lossy(0.3));
+  EXPECT_EQ(sut.mode(), Mode::kHold);
+  EXPECT_EQ(sut.reason(), Reason::kLinkDegraded);
+  sut.update(4.0, lossy(0.3));
+  EXPECT_EQ(sut.mode(), Mode::kLanding) << "the pose blip does not restart the link hold begun at 1.0 s";
+}
+
+TEST(SampleLossWindow, CountsSequenceGapsAsLostSamples) {
+  SampleLossWindow w(1.5);
+  // Stream 2 sends 1..10 every 0.05 s and 3, 6, 9 are lost; stream 3 loses nothing (seq 1..10).
+  for (int k = 1; k <= 10; ++k) {
+    const double t = 0.05 * k;
+    if (k % 3 != 0) w.on_sample(2, k, t);
+    w.on_sample(3, k, t);
+  }
+  // Expected 20, received 17 (stream 2's 1st sample counts as received, nothing before it lost).
+  const auto f = w.loss_fraction(0.5, 20);
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(*f, 3.0 / 20.0, 1e-12);
+  EXPECT_FALSE(w.loss_fraction(0.5, 21)) << "too few samples expected to tell";
+  EXPECT_FALSE(w.loss_fraction(2.1, 1)) << "everything left the window";
+}
+
+TEST(SampleLossWindow, RestartsAndLongSilencesAreNoLoss) {
+  SampleLossWindow w(1.0);
+  w.on_sample(5, 100, 0.0);
+  w.on_sample(5, 100, 0.05);  // a repeat
+  w.on_sample(5, 1, 0.1);     // restarted sender
+  w.on_sample(5, 2, 0.15);
+  w.on_sample(5, 50, 1.5);    // back after 1.35 s of silence: a gone sender, not a lossy link
+  EXPECT_EQ(w.loss_fraction(1.5, 1), 0.0);
+}
+
 }  // namespace
 }  // namespace flock::dds

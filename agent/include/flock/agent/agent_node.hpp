@@ -107,6 +107,8 @@ class AgentNode {
   dds::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
   dds::StatusFile status_;
   dds::ModeMachine machine_;
+  dds::SampleLossWindow state_loss_;  ///< the other vehicles' state samples lost (link health)
+  double state_loss_max_ = 0.0;        ///< the highest loss fraction seen, for the status file
   const double dt_s_;
   const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
 

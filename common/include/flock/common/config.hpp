@@ -49,6 +49,13 @@ struct FailsafeParams {
   double leader_timeout_s = 0.3;     ///< no leader state this long: hold
   double neighbour_timeout_s = 0.15; ///< a neighbour's state older than this is dropped
   double command_timeout_s = 0.25;   ///< sim/bridge: no velocity command this long: hover
+  // Link degradation: the fraction of the other vehicles' state samples lost (gaps in their
+  // control_seq) over the last link_window_s. 7 vehicles, 40 s: 10 % DDS data loss peaks at 0.14..0.19
+  // per vehicle, 30 % at 0.36..0.42.
+  double link_window_s = 1.5;               ///< sliding window of the loss estimate
+  double link_hold_loss_fraction = 0.25;    ///< more lost than this: HOLD (link-degraded)
+  double link_resume_loss_fraction = 0.15;  ///< HOLD (link-degraded) resumes at or below this
+  double link_land_after_s = 3.0;           ///< still degraded this long after the hold began: land
 };
 
 struct ScenarioParams {

@@ -5,19 +5,24 @@
 //                                         HOLD(pose) --land_after_s--> LANDING --landing_s--> LANDED
 //   HOLD / LAND missions --> HOLD(operator) / LANDING(operator); START resumes from HOLD(operator)
 //   EMERGENCY_STOP --> EMERGENCY (latched; only TAKEOFF re-arms, into WAITING)
+//   FLOCKING / HOLD(leader) --state loss > link_hold_loss_fraction--> HOLD(link-degraded)
+//     --loss <= link_resume_loss_fraction--> FLOCKING;  --link_land_after_s--> LANDING(link-degraded)
 // Pure and clock-free: every call takes the current time in seconds (any monotonic origin) and the
 // ages of the latest samples; it never reads a clock, logs or does I/O. It decides the mode and the
 // action the node must command; the node does the DDS and the control.
 
 #include "flock/common/config.hpp"
 
+#include <cstdint>
+#include <deque>
+#include <map>
 #include <optional>
 #include <string_view>
 
 namespace flock::dds {
 
 enum class Mode { kWaiting, kFlocking, kHold, kLanding, kLanded, kEmergency };
-enum class Reason { kNone, kOperator, kLeaderLost, kPoseLost, kEmergencyStop };
+enum class Reason { kNone, kOperator, kLeaderLost, kPoseLost, kEmergencyStop, kLinkDegraded };
 enum class Mission { kTakeoff, kStart, kHold, kLand, kEmergencyStop, kJog };
 
 /// What the node commands in the current mode.
@@ -43,6 +48,34 @@ struct Transition {
 struct Freshness {
   std::optional<double> pose_age_s;
   std::optional<double> leader_age_s;
+  /// Fraction of the other vehicles' state samples lost recently (SampleLossWindow); nullopt =
+  /// too few samples expected to tell.
+  std::optional<double> state_loss_fraction = std::nullopt;
+};
+
+/// The fraction of samples lost over a sliding window, from the senders' sequence numbers: a
+/// sample of stream `stream` with sequence `seq` after `last` means seq - last - 1 were lost. A
+/// sequence that does not increase (a restarted sender), or a silence longer than the window (a
+/// sender that was gone, not a lossy link), starts the stream afresh without counting a loss.
+class SampleLossWindow {
+ public:
+  explicit SampleLossWindow(double window_s) : window_s_(window_s) {}
+  void on_sample(std::uint32_t stream, std::uint64_t seq, double now_s);
+  /// lost / (lost + received) over (now_s - window_s, now_s]; nullopt below `min_expected` samples.
+  std::optional<double> loss_fraction(double now_s, int min_expected = 20) const;
+
+ private:
+  struct Last {
+    std::uint64_t seq;
+    double rx_s;
+  };
+  struct Event {
+    double t_s;
+    std::uint64_t lost;
+  };
+  double window_s_;
+  std::map<std::uint32_t, Last> last_;
+  std::deque<Event> events_;
 };
 
 class ModeMachine {
@@ -63,6 +96,8 @@ class ModeMachine {
   std::optional<Transition> go(Mode to, Reason reason, double now_s);
   bool pose_lost(const Freshness& f) const;
   bool leader_lost(const Freshness& f) const;
+  bool link_degraded(const Freshness& f) const;
+  bool link_recovered(const Freshness& f) const;
   bool airborne() const;
 
   config::FailsafeParams params_;
@@ -72,6 +107,7 @@ class ModeMachine {
   Reason reason_ = Reason::kNone;
   bool started_ = false;
   double entered_s_ = 0.0;
+  double link_hold_s_ = 0.0;  ///< when HOLD (link-degraded) began; a pose-lost blip inside it does not restart it
   Mode resume_mode_ = Mode::kWaiting;
   Reason resume_reason_ = Reason::kNone;
 };
