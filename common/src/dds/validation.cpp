@@ -69,7 +69,7 @@ std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits
   if (auto r = check_vec(s.velocity_enu_mps(), l.max_speed_mps, "velocity")) return r;
   if (auto r = check_vec(s.last_input_enu_mps2(), l.max_input_mps2, "last input")) return r;
   if (static_cast<std::uint32_t>(s.role()) > msg::ROLE_LEADER || static_cast<std::uint32_t>(s.mode()) > msg::MODE_EMERGENCY ||
-      static_cast<std::uint32_t>(s.reason()) > msg::REASON_EMERGENCY_STOP) {
+      static_cast<std::uint32_t>(s.reason()) > msg::REASON_LINK_DEGRADED) {
     return Rejection{RejectReason::kOutOfRange,
                      fmt::format("role {}, mode {} or reason {} out of range", static_cast<std::uint32_t>(s.role()),
                                  static_cast<std::uint32_t>(s.mode()), static_cast<std::uint32_t>(s.reason()))};
