@@ -243,10 +243,11 @@ void AgentNode::log_transition(const dds::Transition& t, double now_s) {
                (now_s - pose_rx_s_) * 1e3, preset_.failsafe.land_after_s);
   }
   if (t.to == dds::Mode::kLanding && t.reason == dds::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
-  if (t.reason == dds::Reason::kLinkDegraded && t.from != t.to) {
+  if (t.reason == dds::Reason::kLinkDegraded) {
     const double loss = state_loss_.loss_fraction(now_s).value_or(0.0);
     const auto& fs = preset_.failsafe;
-    if (t.to == dds::Mode::kHold) {
+    // Once per hold: not again when it comes back after a pose-lost blip inside it.
+    if (t.to == dds::Mode::kHold && now_s == machine_.link_hold_since_s()) {
       status_.set("link_degraded_hold_t_s", w);
       status_.set("link_degraded_hold_loss_fraction", loss);
       log_->warn("link degraded: {:.0f} % of the other vehicles' state samples lost over the last {:.1f} s (hold "

@@ -91,6 +91,8 @@ class ModeMachine {
   Reason reason() const { return reason_; }
   Action action() const;
   bool started() const { return started_; }
+  /// When the latest HOLD (link-degraded) began (the `now_s` of that update).
+  double link_hold_since_s() const { return link_hold_s_; }
 
  private:
   std::optional<Transition> go(Mode to, Reason reason, double now_s);
