@@ -35,4 +35,8 @@ check 'sum(1 for t, d, a, b in pose_pairs() if 4 in (a, b) and t > sup["start_wa
       "vehicle 4 was airborne after the kill (sim poses)"
 check 'min(d for t, d, a, b in pose_pairs() if t > sup["start_wall_s"]) >= 0.24' \
       "every airborne pair >= 0.24 m apart, vehicle 4 included (sim poses)"
-check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 35]) >= 0.9' "order over the last 10 s >= 0.9"
+# The dead airframe now stays in the flock's way while it hovers and descends (about 7 s after the
+# kill), and the flock parts around it during the S-turn: order over the last 10 s measured 0.945
+# and 0.965 on a quiet machine and 0.898 with another test suite running beside it. The check is
+# that the others are still a flock (a flock that fell apart scores about 0.5), not a tight one.
+check '(lambda o: sum(o)/len(o))([float(r["order"]) for r in rows() if float(r["t_s"]) > 35]) >= 0.85' "order over the last 10 s >= 0.85"
