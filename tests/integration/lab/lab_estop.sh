@@ -30,7 +30,7 @@ py "'MEASURED (lab e-stop): Tello emergency %.1f .. %.1f ms after the send' % (m
 
 # Re-arm: TAKEOFF after the e-stop. The agents leave EMERGENCY only when their TAKEOFF arrives,
 # so EMERGENCY commands are still in flight as the bridge takes off: they must not count.
-ctl takeoff --wait-s 3
+ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
 wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off again"
 sleep 3
 check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies 3 s after the re-takeoff"

@@ -150,10 +150,14 @@ check() {
 ctl() { "$BIN/flock-ctl" "$@" "${COMMON[@]}" > /dev/null; }
 
 # takeoff: TAKEOFF to every drone through flock-tello-bridge; waits until the sim sees them fly.
+MISSION_READERS=$((VEHICLES + 1))
 takeoff() {
   wait_for "sim.get('vehicles') == $VEHICLES" 15 "the lab is up"
   sleep 2  # the bridges' and agents' DDS discovery, the Tello handshakes
-  ctl takeoff --wait-s 3
+  # flock-tello-bridge's mission reader is volatile (a restarted bridge must not replay an old
+  # TAKEOFF), so the TAKEOFF goes out only once every mission reader has matched: the leader and
+  # agents (one per vehicle) and the bridge.
+  ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
   wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off"
 }
 
