@@ -10,7 +10,9 @@ swarm() {  # swarm PERCENT DURATION_S
     > "$WORK/swarm-$1.out" 2>&1 || fail "flock-swarm ($1 % loss) exited $?"
 }
 VEHICLES='["leader"] + ["agent-%d" % i for i in range(2, 8)]'
+CASES=" ${LOSS_CASES:-30 10} "  # which loss cases to fly (dds.cmake registers 30 and 10 apart)
 
+if [[ "$CASES" == *" 30 "* ]]; then
 # 30 %: every vehicle holds (link-degraded), then lands; nobody collides on the way.
 swarm 30 15
 check 'all("dropping 30 % of the DDS data messages" in log(n) for n in ["sim"] + '"$VEHICLES"')' \
@@ -27,7 +29,9 @@ check 'min(pair_distances()) >= 0.24' "every pair of the 7 stays >= 0.24 m apart
 check 's["unsafe_steps"] == 0' "no unsafe step (30 %)"
 check 'print("measured 30 %: d_min_m", s["d_min_m"], "loss at hold", [st(n)["link_degraded_hold_loss_fraction"] for n in '"$VEHICLES"'], "max loss", [st(n)["state_loss_fraction_max"] for n in '"$VEHICLES"']) or True' "report"
 mv "$WORK/run" "$WORK/run-30"
+fi
 
+if [[ "$CASES" == *" 10 "* ]]; then
 # 10 %: nothing unsafe, and the flock flies on (the link failsafe does not trip).
 swarm 10 40
 check 'all("dropping 10 % of the DDS data messages" in log(n) for n in ["sim"] + '"$VEHICLES"')' \
@@ -40,3 +44,4 @@ check 's["formation_time_s"] is not None' "the flock forms despite the loss"
 check 'max(float(r["t_s"]) for r in rows()) >= 35' "the run lasted its duration"
 check 'not any("link-degraded" in e for n in '"$VEHICLES"' for e in events(n))' "no link-degraded hold at 10 %"
 check 'print("measured 10 %: order_mean", s["order_mean"], "d_min_m", s["d_min_m"], "unsafe", s["unsafe_steps"], "max loss", [st(n)["state_loss_fraction_max"] for n in '"$VEHICLES"']) or True' "report"
+fi
