@@ -5,7 +5,7 @@ target_include_directories(flock_parse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_compile_features(flock_parse PUBLIC cxx_std_23)
 set_target_properties(flock_parse PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(flock_config STATIC src/config.cpp)
+add_library(flock_config STATIC src/config.cpp src/flight_setup.cpp)
 add_library(flock::config ALIAS flock_config)
 target_include_directories(flock_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flock_config PUBLIC flock::core flock::sim_models flock::parse)

@@ -20,7 +20,7 @@ double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
 constexpr double kDuplicateHoldoffS = 1.0;
 }  // namespace
 
-AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance)
+AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<core::Guidance> guidance)
     : preset_(preset),
       options_(std::move(options)),
       guidance_(std::move(guidance)),
@@ -40,7 +40,7 @@ std::expected<std::unique_ptr<AgentNode>, dds::DdsError> AgentNode::create(const
   if (options.id < 1 || options.id > 254) {
     return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, "--id must be within 1..254"});
   }
-  auto guidance = options.leader ? make_leader_guidance(preset) : make_follower_guidance(preset, options.controller);
+  auto guidance = options.leader ? config::make_leader_guidance(preset) : config::make_follower_guidance(preset, options.controller);
   if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, guidance.error()});
   std::unique_ptr<AgentNode> self(new AgentNode(preset, options, std::move(*guidance)));
   if (auto c = self->connect(dds); !c) return std::unexpected(c.error());
@@ -399,7 +399,7 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
     if (!guided_) guidance_->on_resume(self, now_s);
     const std::vector<core::Vec3> passive = options_.leader ? passive_airframes_locked(now_s, planar)
                                                             : std::vector<core::Vec3>{};
-    const auto g = guidance_->step(self, others, passive, true, now_s, dt_s_);
+    const auto g = guidance_->step(self, others, passive, now_s, dt_s_);
     if (g.valid) {
       v = g.velocity_cmd_mps;
       u = g.input_mps2;

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--position-noise-m", t.estimator.position_noise_m,
                  "Motive's position noise (1 sigma); sets the velocity filter's gains")
       ->capture_default_str()->check(flock::dds::finite_in(1e-6, 0.1));
+  app.add_option("--acceleration-psd", t.estimator.acceleration_psd_m2ps3,
+                 "Velocity filter's process noise (white acceleration, m^2/s^3): lower is smoother and lags more")
+      ->capture_default_str()->check(flock::dds::finite_in(1e-6, 10.0));
   app.add_option("--max-body-speed-mps", t.estimator.max_speed_mps,
                  "Velocity estimates are clamped to this; the jump gate allows this speed")
       ->capture_default_str()->check(flock::dds::finite_in(0.1, 50.0));

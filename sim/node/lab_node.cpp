@@ -3,7 +3,7 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/number_parse.hpp"
 
-#include <flock/experiment/experiment.hpp>
+#include <flock/common/flight_setup.hpp>
 #include <flock/natnet/frame_conversion.hpp>
 #include <flock/udp/udp_socket.hpp>
 
@@ -154,7 +154,7 @@ std::expected<std::unique_ptr<LabNode>, std::string> LabNode::create(const confi
 
   config::Preset p = preset;
   p.scenario.vehicles = vehicles;
-  auto starts = experiment::start_positions(p, seed);
+  auto starts = config::start_positions(p, seed);
   if (!starts) return std::unexpected(starts.error());
 
   lab::VirtualLabConfig lc;

@@ -4,7 +4,7 @@
 #include "flock/common/dds/convert.hpp"
 #include "flock/common/number_parse.hpp"
 
-#include <flock/experiment/experiment.hpp>
+#include <flock/common/flight_setup.hpp>
 
 #include <cmath>
 #include <thread>
@@ -41,7 +41,7 @@ std::expected<std::unique_ptr<SimNode>, std::string> SimNode::create(const dds::
   }
   config::Preset p = preset;
   p.scenario.vehicles = options.vehicles;
-  auto starts = experiment::start_positions(p, options.seed);
+  auto starts = config::start_positions(p, options.seed);
   if (!starts) return std::unexpected(starts.error());
 
   std::unique_ptr<SimNode> self(new SimNode(p, options));

@@ -1,13 +1,15 @@
 # Virtual-lab integration tests: flock-sim --emulate-lab with both bridge executables, the leader
 # and the agents as real processes on loopback (UDP on 127.0.0.0/8, DDS on its own domain per
 # test: 131..136, 109). They load the CPU, so they run serially. Each asserts on the files written.
+# A timeout is a safety net above the sum of the bounded waits inside the test, so a slow stage
+# fails with its own message instead of a bare timeout.
 # Included from tests/integration/CMakeLists.txt (DDS builds only).
 if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge AND TARGET flock-swarm)
   set(FLOCK_LAB_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/lab)
   set(FLOCK_LAB_IT_TESTS
     lab_flight:131:180
-    lab_natnet_loss:132:90
-    lab_tello_restart:133:90
+    lab_natnet_loss:132:150
+    lab_tello_restart:133:150
     lab_frozen_stream:134:120
     lab_pose_jump:135:120
     lab_frozen_body:136:120

@@ -15,3 +15,9 @@ set_tests_properties(paper_claims_tuned paper_literal_stalls PROPERTIES LABELS r
 add_test(NAME paper_flight_figures
          COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-flight --preset experiment --seeds 10 --controllers mrf --no-timing --out '${out}/flight' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py' '${out}/flight'")
 set_tests_properties(paper_flight_figures PROPERTIES LABELS reproduction TIMEOUT 300)
+# The same flight seen through motion capture with 1 mm of white noise per axis at 120 Hz and
+# flock-mocap-bridge's velocity estimator (issue 9 item 12): every seed forms, order >= 0.95 after
+# formation and |d_avg - d_t| <= 5 cm. The virtual-lab test lab_flight flies the same through DDS.
+add_test(NAME paper_flight_mocap_noise
+         COMMAND sh -c "'$<TARGET_FILE:flock-experiment>' compare --scenario paper-flight --preset experiment --seeds 10 --controllers mrf --no-timing --mocap-noise-m 0.001 --out '${out}/flight_noise' > /dev/null && '${FLOCK_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/check_flight.py' '${out}/flight_noise' 0.95")
+set_tests_properties(paper_flight_mocap_noise PROPERTIES LABELS reproduction TIMEOUT 300)

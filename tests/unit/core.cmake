@@ -10,6 +10,7 @@ add_executable(unit_core
   core/test_separation_guard.cpp
   core/test_velocity_estimator.cpp
   core/test_jog.cpp
+  core/test_guidance.cpp
 )
 target_link_libraries(unit_core PRIVATE flock::core flock::sim_models flock::config flock::runlog
                       flock::experiment GTest::gtest_main)

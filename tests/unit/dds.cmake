@@ -6,10 +6,6 @@ add_executable(flock_dds_unit_tests
 target_link_libraries(flock_dds_unit_tests PRIVATE flock::modes flock::dds GTest::gtest_main)
 gtest_discover_tests(flock_dds_unit_tests PROPERTIES LABELS "unit;dds")
 
-add_executable(flock_agent_unit_tests ${CMAKE_CURRENT_LIST_DIR}/dds/leader_guidance_test.cpp)
-target_link_libraries(flock_agent_unit_tests PRIVATE flock::agent_node GTest::gtest_main)
-gtest_discover_tests(flock_agent_unit_tests PROPERTIES LABELS "unit;dds")
-
 add_test(NAME dds_cli_number_errors
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/dds/cli_number_errors.sh $<TARGET_FILE_DIR:flock-swarm>)
 set_tests_properties(dds_cli_number_errors PROPERTIES LABELS "unit;dds" TIMEOUT 300)

@@ -25,6 +25,12 @@ int main(int argc, char** argv) {
     sub->add_flag("--plot", args.plot, "Also write PNG figures (needs python3-matplotlib)");
     sub->add_flag("!--no-timing", args.timing, "Do not time controller steps (summary byte-stable)");
     sub->add_option("--set", args.sets, "Override a preset value: section.key=value (repeatable)");
+    sub->add_option("--mocap-noise-m", args.mocap_noise_m,
+                    "See every vehicle through motion capture: 1-sigma position noise per axis in metres, "
+                    "filtered by flock-mocap-bridge's velocity estimator (0: the true states)")
+        ->check(CLI::Range(0.0, 0.1))->capture_default_str();
+    sub->add_option("--mocap-rate-hz", args.mocap_rate_hz, "Motion-capture frame rate with --mocap-noise-m")
+        ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   };
   auto* run = app.add_subcommand("run", "Fly one seeded run of one controller");
   add_common(run);

@@ -11,9 +11,18 @@ DOMAIN_SHIFT="${FLOCK_TEST_DOMAIN_SHIFT:-0}"
 rm -rf "$WORK"
 mkdir -p "$WORK"
 PIDS=()
+# cleanup: SIGTERM to every process, then SIGKILL (named on stderr) to any still running 5 s
+# later, so one process that hangs in shutdown shows up in the log instead of as a test timeout.
 cleanup() {
+  local p end=$((SECONDS + 5))
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null || true; done
   for p in "${PIDS[@]:-}"; do
-    [ -n "$p" ] && kill "$p" 2>/dev/null || true
+    [ -n "$p" ] || continue
+    while kill -0 "$p" 2>/dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
+    if kill -0 "$p" 2>/dev/null; then
+      echo "cleanup: pid $p ($(tr '\0' ' ' < /proc/$p/cmdline 2>/dev/null | cut -c1-80)) still running 5 s after SIGTERM: killed" >&2
+      kill -9 "$p" 2>/dev/null || true
+    fi
   done
   wait 2>/dev/null || true
 }

@@ -23,9 +23,17 @@ TELLO_PORT=$((NATNET_PORT + 2))
 STATE_PORT=$((NATNET_PORT + 3))
 COMMON=(--domain "$DOMAIN" --swarm it-lab --preset "$PRESET" --log-level info)
 declare -A PID=()
+# cleanup: SIGTERM to every process, then SIGKILL (named on stderr) to any still running 5 s
+# later, so one process that hangs in shutdown shows up in the log instead of as a test timeout.
 cleanup() {
+  local name end=$((SECONDS + 5))
+  for name in "${!PID[@]}"; do kill "${PID[$name]}" 2>/dev/null || true; done
   for name in "${!PID[@]}"; do
-    kill "${PID[$name]}" 2>/dev/null || true
+    while kill -0 "${PID[$name]}" 2>/dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
+    if kill -0 "${PID[$name]}" 2>/dev/null; then
+      echo "cleanup: $name (pid ${PID[$name]}) still running 5 s after SIGTERM: killed" >&2
+      kill -9 "${PID[$name]}" 2>/dev/null || true
+    fi
   done
   wait 2>/dev/null || true
 }
@@ -134,6 +142,7 @@ PY
 # wait_for EXPR TIMEOUT_S MESSAGE: polls py EXPR until it prints True.
 wait_for() {
   local end=$((SECONDS + $2))
+  echo "wait: $3 (up to $2 s, at ${SECONDS} s)"
   while [ "$(py "$1")" != "True" ]; do
     [ $SECONDS -lt $end ] || fail "$3 (waited $2 s for: $1)"
     sleep 0.2
@@ -157,6 +166,7 @@ takeoff() {
   # flock-tello-bridge's mission reader is volatile (a restarted bridge must not replay an old
   # TAKEOFF), so the TAKEOFF goes out only once every mission reader has matched: the leader and
   # agents (one per vehicle) and the bridge.
+  echo "takeoff: TAKEOFF once $MISSION_READERS mission readers matched (at ${SECONDS} s)"
   ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
   wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off"
 }

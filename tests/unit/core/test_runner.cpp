@@ -1,5 +1,6 @@
 // RunRecorder summaries on hand-made flights, and determinism of the in-process runner.
 #include "flock/common/run_recorder.hpp"
+#include "flock/common/flight_setup.hpp"
 #include "flock/experiment/experiment.hpp"
 
 #include <gtest/gtest.h>
@@ -87,13 +88,13 @@ TEST(Experiment, SameSeedGivesTheSameSummaryByteForByte) {
 
 TEST(Experiment, StartPositionsKeepTheMinimumSpacing) {
   auto preset = config::load_preset("paper-tuned", "paper-sim").value();
-  const auto pos = experiment::start_positions(preset, 11).value();
+  const auto pos = config::start_positions(preset, 11).value();
   ASSERT_EQ(pos.size(), 7u);
   for (std::size_t i = 0; i < pos.size(); ++i)
     for (std::size_t j = i + 1; j < pos.size(); ++j)
       EXPECT_GE((pos[i] - pos[j]).norm(), preset.scenario.init_min_spacing_m);
   preset.scenario.init_box_m = 0.5;
-  EXPECT_FALSE(experiment::start_positions(preset, 11).has_value());
+  EXPECT_FALSE(config::start_positions(preset, 11).has_value());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // VelocityEstimator against the issue's target (issue 9 item 12): 1 mm white position noise at
 // 120 Hz on each axis (seeded generator), a vehicle at rest that starts a 0.2 m/s ramp along x:
-// <= 1 cm/s RMS velocity error on each axis on the ramp and <= 50 ms lag. Lag is the mean delay of the velocity step response,
+// <= 1 cm/s RMS velocity error on each axis on the ramp and <= 50 ms lag, met with a process noise
+// of 0.007 m^2/s^3; the default (0.001) trades lag for less noise, which the flight needs. Lag is the mean delay of the velocity step response,
 // integral of (v_true - v_est) dt / 0.2 m/s over the ramp. The agents' old estimator (finite
 // differences averaged with a weight of 0.5, kVelocityFilter) gives about 7 cm/s RMS per axis on the
 // same data (checked in a separate script), so the RMS check fails for it.
@@ -28,8 +29,12 @@ struct RampResult {
   double max_speed_mps = 0.0;
 };
 
-RampResult fly_ramp(unsigned seed, double noise_m, double drop_fraction = 0.0) {
-  VelocityEstimator sut{VelocityEstimatorParams{}};
+/// The issue's process noise: the one setting that meets both of its targets (docs/mocap.md).
+constexpr double kIssuePsd = 0.007;
+
+RampResult fly_ramp(unsigned seed, double noise_m, double drop_fraction = 0.0,
+                    double psd = VelocityEstimatorParams{}.acceleration_psd_m2ps3) {
+  VelocityEstimator sut{VelocityEstimatorParams{.acceleration_psd_m2ps3 = psd}};
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
   std::uniform_real_distribution<double> drop(0.0, 1.0);
@@ -61,7 +66,7 @@ RampResult fly_ramp(unsigned seed, double noise_m, double drop_fraction = 0.0) {
 
 TEST(VelocityEstimator, MeetsTheIssueTargetWith1mmNoiseAt120Hz) {
   for (const unsigned seed : {1U, 2U, 3U, 42U}) {
-    const auto r = fly_ramp(seed, kNoiseM);
+    const auto r = fly_ramp(seed, kNoiseM, 0.0, kIssuePsd);
     EXPECT_LE(r.rms_velocity_error_mps.maxCoeff(), 0.01) << "seed " << seed;
     EXPECT_LE(r.lag_s, 0.05) << "seed " << seed;
     EXPECT_GT(r.lag_s, 0.0) << "seed " << seed;  // a causal filter lags
@@ -71,15 +76,30 @@ TEST(VelocityEstimator, MeetsTheIssueTargetWith1mmNoiseAt120Hz) {
   }
 }
 
+TEST(VelocityEstimator, FlightDefaultTradesLagForLessNoise) {
+  // The default process noise (0.001 m^2/s^3), chosen because the 5-vehicle flight forms with 1 mm
+  // of noise only when the velocities are this quiet (docs/mocap.md). An independent scalar
+  // re-implementation of the same recursion (a separate script) gives 0.42 cm/s; the lag measured here is 72-80 ms.
+  for (const unsigned seed : {1U, 2U, 3U, 42U}) {
+    const auto r = fly_ramp(seed, kNoiseM);
+    EXPECT_LE(r.rms_velocity_error_mps.maxCoeff(), 0.005) << "seed " << seed;
+    EXPECT_LE(r.lag_s, 0.09) << "seed " << seed;
+    EXPECT_GT(r.lag_s, 0.05) << "seed " << seed;  // the price: more lag than the issue's target
+    std::printf("seed %u (default psd): RMS velocity error x %.2f y %.2f z %.2f cm/s, lag %.1f ms\n", seed,
+                100 * r.rms_velocity_error_mps.x(), 100 * r.rms_velocity_error_mps.y(),
+                100 * r.rms_velocity_error_mps.z(), 1e3 * r.lag_s);
+  }
+}
+
 TEST(VelocityEstimator, NoiseFreeRampIsTrackedExactly) {
-  const auto r = fly_ramp(1, 1e-12);
+  const auto r = fly_ramp(1, 1e-12, 0.0, kIssuePsd);
   EXPECT_LE(r.rms_velocity_error_mps.maxCoeff(), 1e-4);  // a constant-velocity filter has no ramp bias
   EXPECT_LE(r.lag_s, 0.05);
 }
 
 TEST(VelocityEstimator, DroppedFramesKeepTheEstimateClose) {
   // 20 % of the frames lost at random: the filter uses the real interval between fixes.
-  const auto r = fly_ramp(7, kNoiseM, 0.2);
+  const auto r = fly_ramp(7, kNoiseM, 0.2, kIssuePsd);
   EXPECT_LE(r.rms_velocity_error_mps.maxCoeff(), 0.012);
   EXPECT_LE(r.lag_s, 0.06);
 }
@@ -87,7 +107,7 @@ TEST(VelocityEstimator, DroppedFramesKeepTheEstimateClose) {
 TEST(VelocityEstimator, SteadyStateGainsMatchAnIndependentComputation) {
   // Riccati recursion of the constant-velocity model, iterated by hand in a separate script
   // (T = 1/120 s, sigma = 1 mm, q = 0.007 m^2/s^3): alpha = 0.300, beta = 0.0532.
-  const auto g = steady_state_gains(VelocityEstimatorParams{}, kRateHz);
+  const auto g = steady_state_gains(VelocityEstimatorParams{.acceleration_psd_m2ps3 = kIssuePsd}, kRateHz);
   EXPECT_NEAR(g.alpha, 0.300, 0.002);
   EXPECT_NEAR(g.beta, 0.0532, 0.0005);
 }

@@ -1,5 +1,6 @@
 #include "flock/experiment/commands.hpp"
 
+#include "flock/common/flight_setup.hpp"
 #include "flock/experiment/experiment.hpp"
 #include "flock/experiment/report.hpp"
 
@@ -45,7 +46,7 @@ int run_command(const CommonArgs& args, const std::string& controller, unsigned 
     std::cerr << "flock-experiment: " << preset.error() << "\n";
     return 2;
   }
-  RunOptions opt{controller, seed, args.timing, args.record_every};
+  RunOptions opt{controller, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz};
   const auto t0 = std::chrono::steady_clock::now();
   auto rec = run(*preset, opt);
   if (!rec) {
@@ -78,7 +79,7 @@ int compare_command(const CommonArgs& args, int seeds, unsigned first_seed, cons
   for (std::string n; std::getline(ss, n, ',');)
     if (!n.empty()) names.push_back(n);
   for (const auto& n : names) {
-    if (auto c = make_controller(*preset, n); !c) {
+    if (auto c = config::make_controller(*preset, n); !c) {
       std::cerr << "flock-experiment: " << c.error() << "\n";
       return 2;
     }
@@ -91,7 +92,7 @@ int compare_command(const CommonArgs& args, int seeds, unsigned first_seed, cons
     ControllerRuns cr{n, {}};
     for (int s = 0; s < seeds; ++s) {
       const unsigned seed = first_seed + static_cast<unsigned>(s);
-      auto rec = run(*preset, RunOptions{n, seed, args.timing, args.record_every});
+      auto rec = run(*preset, RunOptions{n, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz});
       if (!rec) {
         std::cerr << "flock-experiment: " << rec.error() << "\n";
         return 2;

@@ -1,8 +1,7 @@
 #include "flock/experiment/experiment.hpp"
 
-#include "flock/core/controller_factory.hpp"
-#include "flock/core/leader_path.hpp"
-#include "flock/core/neighbours.hpp"
+#include "flock/common/flight_setup.hpp"
+#include "flock/core/velocity_estimator.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
 #include <chrono>
@@ -11,51 +10,26 @@
 #include <random>
 
 namespace flock::experiment {
-namespace {
-constexpr double kLeaderTrackingGain_per_s = 1.0;
-}
-
-std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(const config::Preset& preset,
-                                                                               const std::string& name) {
-  const auto kind = core::parse_controller_kind(name);
-  if (!kind) return std::unexpected(kind.error());
-  auto c = core::make_controller(*kind, {preset.mrf, preset.vasarhelyi, preset.olfati});
-  if (!c) return std::unexpected(c.error().message);
-  return std::move(*c);
-}
-
-std::expected<std::vector<core::Vec3>, std::string> start_positions(const config::Preset& preset, unsigned seed) {
-  const auto& sc = preset.scenario;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-0.5 * sc.init_box_m, 0.5 * sc.init_box_m);
-  std::vector<core::Vec3> pos{core::Vec3(sc.path.start_m.x(), sc.path.start_m.y(), sc.altitude_m)};
-  constexpr int kTries = 100000;
-  for (int i = 1; i < sc.vehicles; ++i) {
-    bool placed = false;
-    for (int t = 0; t < kTries && !placed; ++t) {
-      const core::Vec3 c(pos[0].x() + coord(rng), pos[0].y() + coord(rng), sc.altitude_m);
-      placed = true;
-      for (const auto& q : pos)
-        if ((q - c).norm() < sc.init_min_spacing_m) placed = false;
-      if (placed) pos.push_back(c);
-    }
-    if (!placed)
-      return std::unexpected("cannot place " + std::to_string(sc.vehicles) + " vehicles " +
-                             std::to_string(sc.init_min_spacing_m) + " m apart in a " +
-                             std::to_string(sc.init_box_m) + " m box; enlarge scenario.init_box_m");
-  }
-  return pos;
-}
 
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options) {
-  auto controller = make_controller(preset, options.controller);
-  if (!controller) return std::unexpected(controller.error());
-  auto path = core::make_path(preset.scenario.path);
-  if (!path) return std::unexpected(path.error());
-  auto starts = start_positions(preset, options.seed);
-  if (!starts) return std::unexpected(starts.error());
-
   const int n = preset.scenario.vehicles;
+  // Every vehicle flies the guidance the agents and the leader fly (common/flight_setup.hpp).
+  std::vector<std::unique_ptr<core::Guidance>> guidance;
+  auto leader = config::make_leader_guidance(preset);
+  if (!leader) return std::unexpected(leader.error());
+  guidance.push_back(std::move(*leader));
+  for (int i = 1; i < n; ++i) {
+    auto g = config::make_follower_guidance(preset, options.controller);
+    if (!g) return std::unexpected(g.error());
+    guidance.push_back(std::move(*g));
+  }
+  auto starts = config::start_positions(preset, options.seed);
+  if (!starts) return std::unexpected(starts.error());
+  if (!(std::isfinite(options.mocap_noise_m) && options.mocap_noise_m >= 0.0))
+    return std::unexpected("mocap noise must be finite and >= 0, got " + std::to_string(options.mocap_noise_m));
+  if (!(std::isfinite(options.mocap_rate_hz) && options.mocap_rate_hz > 0.0))
+    return std::unexpected("mocap rate must be finite and > 0, got " + std::to_string(options.mocap_rate_hz));
+
   const double dt = preset.mrf.period_s;
   const long steps = std::lround(preset.scenario.duration_s / dt);
   std::vector<std::unique_ptr<sim::VehicleModel>> models;
@@ -70,63 +44,75 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     states[i].position_m = (*starts)[i];
   }
 
+  // Motion capture: with noise, each vehicle is seen as flock-mocap-bridge sees it, noisy position
+  // fixes at the mocap rate through the same velocity estimator; without, the true state.
+  const bool mocap = options.mocap_noise_m > 0.0;
+  core::VelocityEstimatorParams vp;
+  vp.position_noise_m = mocap ? options.mocap_noise_m : vp.position_noise_m;
+  std::vector<core::VelocityEstimator> estimators(n, core::VelocityEstimator(vp));
+  std::mt19937 noise_rng(options.seed * 7919u + 17u);
+  std::normal_distribution<double> noise(0.0, mocap ? options.mocap_noise_m : 1.0);
+  const double mocap_period_s = 1.0 / options.mocap_rate_hz;
+  long next_fix = 0;
+
   common::RunInfo info{options.controller, preset.name, preset.scenario.name, options.seed, dt,
                        preset.mrf.desired_distance_m(), preset.mrf.collision_radius_m};
   info.dt_s = dt * options.record_every;
   common::RunRecorder recorder(info);
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
-  const double altitude = preset.scenario.altitude_m;
-  const double leader_lead_s = preset.mrf.command_lead_s > 0.0 ? preset.mrf.command_lead_s : dt;
-  // The in-process leader was never cut to v_max (the path's speed is below it); flock-leader is.
-  const double leader_max_speed_mps = std::numeric_limits<double>::infinity();
+  std::vector<core::VehicleState> others;
+  others.reserve(n);
+  for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
     for (int i = 0; i < n; ++i) {
-      states[i].position_m = models[i]->position_m();
-      states[i].velocity_mps = models[i]->velocity_mps();
+      if (mocap && estimators[i].initialised()) {
+        states[i].position_m = estimators[i].position_m();
+        states[i].velocity_mps = estimators[i].velocity_mps();
+      } else {
+        states[i].position_m = models[i]->position_m();
+        states[i].velocity_mps = models[i]->velocity_mps();
+      }
     }
-    // Leader: track the reference path with feed-forward plus a proportional correction.
-    const core::PathSample ref = (*path)->at(t);
-    core::Vec3 ref_pos = ref.position_m;
-    ref_pos.z() = altitude;
-    const core::LeaderCommand lc = core::track_leader_path({ref_pos, ref.velocity_mps}, states[0].position_m,
-                                                           states[0].velocity_mps, kLeaderTrackingGain_per_s,
-                                                           leader_max_speed_mps, leader_lead_s);
-    const core::Vec3 leader_cmd = lc.velocity_cmd_mps;
-    frame[0].state = states[0];
-    frame[0].state.last_input_mps2 = lc.input_mps2;
-    frame[0].mode = "LEADER";
-    frame[0].neighbour_ids.clear();
-    commands[0] = leader_cmd;
-
-    for (int i = 1; i < n; ++i) {
-      const auto sel = core::select_neighbours(states[i], states, preset.mrf.k_neighbours,
-                                               preset.mrf.sensing_radius_m, preset.mrf.leader_within_k);
-      std::optional<core::VehicleState> leader;
-      if (sel.has_leader) leader = sel.leader;
+    for (int i = 0; i < n; ++i) {
+      others.clear();
+      for (int j = 0; j < n; ++j)
+        if (j != i) others.push_back(states[j]);
       const auto t0 = std::chrono::steady_clock::now();
-      const core::ControlOutput out = (*controller)->step(states[i], sel.followers, leader, dt);
-      if (options.measure_step_time && k % options.record_every == 0) {
+      const core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
+      if (i > 0 && options.measure_step_time && k % options.record_every == 0) {
         const auto t1 = std::chrono::steady_clock::now();
         recorder.add_step_time_us(std::chrono::duration<double, std::micro>(t1 - t0).count());
       }
-      commands[i] = out.velocity_cmd_mps;
+      commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
       auto& fv = frame[i];
       fv.state = states[i];
       fv.state.last_input_mps2 = out.input_mps2;
-      fv.mode = out.braking ? "BRAKING" : "FLOCKING";
-      fv.neighbour_ids.clear();
-      for (const auto& f : sel.followers) fv.neighbour_ids.push_back(f.id);
-      if (sel.has_leader) fv.neighbour_ids.push_back(sel.leader.id);
+      fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
+      fv.neighbour_ids = out.neighbour_ids;
     }
     if (k % options.record_every == 0) recorder.record(t, frame);
     for (int i = 0; i < n; ++i) {
       states[i].last_input_mps2 = frame[i].state.last_input_mps2;
       models[i]->set_velocity_command(commands[i], t);
-      models[i]->advance(t, dt);
     }
+    // Physics to t + dt, stopping at each mocap fix on the way.
+    double now = t;
+    for (double fix_t = next_fix * mocap_period_s; mocap && fix_t <= t + dt; fix_t = ++next_fix * mocap_period_s) {
+      if (fix_t > now) {
+        for (auto& m : models) m->advance(now, fix_t - now);
+        now = fix_t;
+      }
+      for (int i = 0; i < n; ++i) {
+        core::Vec3 fix = models[i]->position_m();
+        for (int a = 0; a < 3; ++a) fix(a) += noise(noise_rng);
+        estimators[i].update(fix_t, fix);
+      }
+    }
+    if (t + dt > now)
+      for (auto& m : models) m->advance(now, t + dt - now);
   }
   return recorder;
 }

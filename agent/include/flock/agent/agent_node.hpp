@@ -19,7 +19,8 @@
 // pose sample if it carries one, else a filtered finite difference of positions; zero once the
 // own pose is older than failsafe.pose_timeout_s.
 
-#include "flock/agent/guidance.hpp"
+#include <flock/common/flight_setup.hpp>
+#include <flock/core/guidance.hpp>
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/mode_machine.hpp"
@@ -70,7 +71,7 @@ class AgentNode {
     bool on_ground = false;  ///< lost and known to be on the ground: out of the clique
   };
 
-  AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<Guidance> guidance);
+  AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<core::Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
   /// Positions of the other airframes that cannot get out of the way: state lost, or reporting
@@ -100,7 +101,7 @@ class AgentNode {
 
   config::Preset preset_;
   AgentOptions options_;
-  std::unique_ptr<Guidance> guidance_;
+  std::unique_ptr<core::Guidance> guidance_;
   std::shared_ptr<spdlog::logger> log_;
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;

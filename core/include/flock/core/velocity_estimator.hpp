@@ -4,8 +4,10 @@
 // axes share one 2x2 covariance (same noise, same sample times), so each axis runs the same gains.
 // The gains follow from the sample interval (measured from the stamps, nominally 1 / pose rate),
 // the position noise (position_noise_m, 1 sigma) and the manoeuvre level (acceleration_psd): at
-// 120 Hz, 1 mm and the default 0.007 m^2/s^3 the steady-state gains are alpha 0.30, beta 0.053,
-// i.e. about 0.9 cm/s RMS velocity noise and 47 ms mean lag after a velocity step.
+// 120 Hz and 1 mm, the default 0.001 m^2/s^3 gives about 0.4 cm/s RMS velocity noise per axis and
+// 70 ms mean lag after a velocity step; 0.007 gives 0.9 cm/s and 45 ms (steady-state gains alpha
+// 0.30, beta 0.053). The default is the flight's choice: the swarm forms with 1 and 2 mm of noise at
+// 0.001 and fails to at 0.007 (docs/mocap.md, "Velocity").
 // The velocity estimate is clamped to max_speed_mps. A fix whose stamp does not advance is refused;
 // a fix after a gap longer than reinit_after_s starts a new track (velocity 0). Time is an argument;
 // no clocks, no logging. It does not gate outliers: the caller compares predict() with the fix.
@@ -19,7 +21,7 @@ namespace flock::core {
 
 struct VelocityEstimatorParams {
   double position_noise_m = 1e-3;        ///< 1-sigma white noise of a position fix
-  double acceleration_psd_m2ps3 = 0.007; ///< process noise: white acceleration spectral density
+  double acceleration_psd_m2ps3 = 0.001; ///< process noise: white acceleration spectral density
   double max_speed_mps = 5.0;            ///< the velocity estimate is clamped to this norm
   double reinit_after_s = 0.5;           ///< no fix for this long: the next one starts a new track
   double initial_speed_sd_mps = 1.0;     ///< velocity uncertainty of a new track (1 sigma)

@@ -28,11 +28,7 @@
 namespace flock::mocap {
 
 struct PoseTrackerParams {
-  core::VelocityEstimatorParams estimator{.position_noise_m = 1e-3,
-                                          .acceleration_psd_m2ps3 = 0.007,
-                                          .max_speed_mps = 5.0,
-                                          .reinit_after_s = 1.0,
-                                          .initial_speed_sd_mps = 1.0};
+  core::VelocityEstimatorParams estimator{.reinit_after_s = 1.0};  ///< core's defaults otherwise
   double jump_gate_m = 0.1;        ///< allowed distance from the prediction on top of max speed * frame dt
   double frozen_body_s = 0.25;     ///< identical pose this long: frozen; 0 turns the check off
   double stream_restart_s = 0.5;   ///< no accepted frame this long: the next frame starts over

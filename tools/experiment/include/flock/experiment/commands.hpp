@@ -19,6 +19,8 @@ struct CommonArgs {
   bool plot = false;
   bool timing = true;
   int record_every = 1;
+  double mocap_noise_m = 0.0;   ///< RunOptions::mocap_noise_m
+  double mocap_rate_hz = 120.0; ///< RunOptions::mocap_rate_hz
   std::vector<std::string> sets;  ///< --set section.key=value overrides
 };
 

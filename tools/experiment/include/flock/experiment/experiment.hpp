@@ -1,7 +1,8 @@
 #pragma once
 // Headless, in-process flight experiments: core controller + sim vehicle model, no DDS.
-// The same core::Controller and core::select_neighbours calls the agents make, so a result here
-// is what the swarm would do with perfect, instant communication.
+// Every vehicle flies the same core::Guidance the agents and the leader fly (built by
+// common/flight_setup.hpp), so a result here is what the swarm would do with instant
+// communication, and, with mocap_noise_m, with the motion capture's noise and velocity filter.
 
 #include "flock/common/config.hpp"
 #include "flock/common/run_recorder.hpp"
@@ -19,14 +20,12 @@ struct RunOptions {
   unsigned seed = 1;
   bool measure_step_time = true;   ///< off: summary has step_time_us_median = null (byte-stable)
   int record_every = 1;            ///< record one step in this many (the metrics use recorded steps)
+  /// Motion capture: 0 flies on the true states; > 0 sees every vehicle through noisy position
+  /// fixes (this 1-sigma white noise per axis) at mocap_rate_hz and core::VelocityEstimator, as
+  /// flock-mocap-bridge does (seeded by `seed`).
+  double mocap_noise_m = 0.0;
+  double mocap_rate_hz = 120.0;
 };
-
-std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(const config::Preset& preset,
-                                                                               const std::string& name);
-
-/// Seeded start positions: leader (id 1) at the path start, followers uniformly in a square of
-/// init_box_m around it with at least init_min_spacing_m between any two vehicles.
-std::expected<std::vector<core::Vec3>, std::string> start_positions(const config::Preset& preset, unsigned seed);
 
 /// Runs one flight; the recorder holds every recorded step.
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options);

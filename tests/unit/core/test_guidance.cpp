@@ -1,9 +1,7 @@
-// The leader's guidance near an airframe that cannot get out of the way (agent/guidance.hpp).
+// The leader's guidance near an airframe that cannot get out of the way (core/guidance.hpp, built from a preset by common/flight_setup.hpp).
 // Expected values: the issue ("a killed vehicle's airframe gets flown into" must not happen; the
 // safety distance is 2·r_coll) and hand computation of the closing-speed limit.
-#include "flock/agent/guidance.hpp"
-
-#include <flock/common/config.hpp>
+#include "flock/common/flight_setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-namespace flock::agent {
+namespace flock::core {
 namespace {
 
 config::Preset line_preset() {
@@ -27,7 +25,7 @@ config::Preset line_preset() {
 /// one airframe hovering 1.5 m ahead on its line, passive or not; returns the closest approach.
 double closest_approach_m(bool passive) {
   const config::Preset preset = line_preset();
-  auto g = make_leader_guidance(preset);
+  auto g = config::make_leader_guidance(preset);
   EXPECT_TRUE(g.has_value());
   core::VehicleState self;
   self.id = 1;
@@ -40,7 +38,7 @@ double closest_approach_m(bool passive) {
   double closest_m = 1e9;
   for (double t = dt_s; t < 20.0; t += dt_s) {
     const auto out = (*g)->step(self, {}, passive ? std::span<const core::Vec3>(passive_m)
-                                                  : std::span<const core::Vec3>(), true, t, dt_s);
+                                                  : std::span<const core::Vec3>(), t, dt_s);
     self.velocity_mps += (out.velocity_cmd_mps - self.velocity_mps) * (dt_s / 0.35);
     self.position_m += self.velocity_mps * dt_s;
     self.last_input_mps2 = out.input_mps2;
@@ -61,4 +59,4 @@ TEST(LeaderGuidance, WithoutThePassiveListItWouldFlyThroughIt) {
 }
 
 }  // namespace
-}  // namespace flock::agent
+}  // namespace flock::core

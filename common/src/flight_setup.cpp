@@ -1,0 +1,58 @@
+#include "flock/common/flight_setup.hpp"
+
+#include "flock/core/controller_factory.hpp"
+
+#include <random>
+
+namespace flock::config {
+
+std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(const Preset& preset,
+                                                                               const std::string& name) {
+  const auto kind = core::parse_controller_kind(name.empty() ? preset.controller : name);
+  if (!kind) return std::unexpected(kind.error());
+  auto c = core::make_controller(*kind, {preset.mrf, preset.vasarhelyi, preset.olfati});
+  if (!c) return std::unexpected(c.error().message);
+  return std::move(*c);
+}
+
+std::expected<std::unique_ptr<core::Guidance>, std::string> make_follower_guidance(const Preset& preset,
+                                                                                   const std::string& name) {
+  auto c = make_controller(preset, name);
+  if (!c) return std::unexpected(c.error());
+  return core::make_follower_guidance(
+      std::move(*c), {preset.mrf.k_neighbours, preset.mrf.sensing_radius_m, preset.mrf.leader_within_k});
+}
+
+std::expected<std::unique_ptr<core::Guidance>, std::string> make_leader_guidance(const Preset& preset) {
+  core::LeaderGuidanceParams p;
+  p.position_gain_per_s = kLeaderPositionGain_per_s;
+  p.max_speed_mps = preset.mrf.max_speed_mps;
+  p.command_lead_s = preset.mrf.command_lead_s;
+  p.guard = core::SeparationGuard{2.0 * preset.mrf.collision_radius_m + 0.1, 1.0};
+  return core::make_leader_guidance(preset.scenario.path, p);
+}
+
+std::expected<std::vector<core::Vec3>, std::string> start_positions(const Preset& preset, unsigned seed) {
+  const auto& sc = preset.scenario;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coord(-0.5 * sc.init_box_m, 0.5 * sc.init_box_m);
+  std::vector<core::Vec3> pos{core::Vec3(sc.path.start_m.x(), sc.path.start_m.y(), sc.altitude_m)};
+  constexpr int kTries = 100000;
+  for (int i = 1; i < sc.vehicles; ++i) {
+    bool placed = false;
+    for (int t = 0; t < kTries && !placed; ++t) {
+      const core::Vec3 c(pos[0].x() + coord(rng), pos[0].y() + coord(rng), sc.altitude_m);
+      placed = true;
+      for (const auto& q : pos)
+        if ((q - c).norm() < sc.init_min_spacing_m) placed = false;
+      if (placed) pos.push_back(c);
+    }
+    if (!placed)
+      return std::unexpected("cannot place " + std::to_string(sc.vehicles) + " vehicles " +
+                             std::to_string(sc.init_min_spacing_m) + " m apart in a " +
+                             std::to_string(sc.init_box_m) + " m box; enlarge scenario.init_box_m");
+  }
+  return pos;
+}
+
+}  // namespace flock::config

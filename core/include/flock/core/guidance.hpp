@@ -1,0 +1,68 @@
+#pragma once
+// Guidance: what decides a vehicle's velocity while it flies under its own control, the one code
+// path of the flight logic shared by flock-agent, flock-leader and flock-experiment's runner.
+//  - a follower's guidance is a flocking controller (make_controller) on select_neighbours
+//    (k nearest within the sensing radius, plus the leader);
+//  - the leader's guidance tracks its reference path (track_leader_path): v* = v_ref + gain·(p_ref − p),
+//    cut to v_max, its closing speed toward passive airframes limited by a SeparationGuard. The path
+//    runs on its own clock, which advances only while flying under guidance, and is anchored (in the
+//    horizontal plane) at the position where the leader first starts, so a restarted leader
+//    continues from where it is.
+// Pure computation on core types: no DDS, no clock (now_s is an argument), no logging.
+
+#include "flock/core/controller.hpp"
+#include "flock/core/leader_path.hpp"
+#include "flock/core/separation_guard.hpp"
+#include "flock/core/types.hpp"
+
+#include <expected>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace flock::core {
+
+struct GuidanceOutput {
+  Vec3 velocity_cmd_mps = Vec3::Zero();
+  Vec3 input_mps2 = Vec3::Zero();
+  bool valid = true;               ///< false: the controller refused its inputs (hover this step)
+  bool braking = false;            ///< the controller's braking fallback chose the input
+  std::vector<int> neighbour_ids;  ///< the clique: followers, then the leader if it is in
+};
+
+class Guidance {
+ public:
+  virtual ~Guidance() = default;
+  /// `others`: fresh states of the other vehicles (any order, leader included if known).
+  /// `passive_positions_m`: airframes that cannot get out of the way (lost, hovering blind, landing,
+  /// motors off, waiting). The followers' controllers see them in `others`; the leader, which no
+  /// potential steers, limits its closing speed toward them (separation_guard.hpp).
+  virtual GuidanceOutput step(const VehicleState& self, std::span<const VehicleState> others,
+                              std::span<const Vec3> passive_positions_m, double now_s, double dt_s) = 0;
+  /// Flying under guidance resumed after a pause (HOLD, start).
+  virtual void on_resume(const VehicleState& /*self*/, double /*now_s*/) {}
+};
+
+struct FollowerGuidanceParams {
+  int k_neighbours = 2;
+  double sensing_radius_m = 0.0;  ///< 0: unlimited
+  bool leader_within_k = false;   ///< the leader takes one of the k slots (neighbours.hpp)
+};
+
+/// Follower: select_neighbours then controller->step. Throws std::invalid_argument on a null controller.
+std::unique_ptr<Guidance> make_follower_guidance(std::unique_ptr<Controller> controller,
+                                                 const FollowerGuidanceParams& params);
+
+struct LeaderGuidanceParams {
+  double position_gain_per_s = 1.0;  ///< pull toward the reference position
+  double max_speed_mps = 1.0;        ///< v_max of the command
+  double command_lead_s = 0.0;       ///< the swarm's command lead (0: the control period)
+  SeparationGuard guard;             ///< toward passive airframes
+};
+
+/// Leader on `path` (make_path); an error names a bad parameter.
+std::expected<std::unique_ptr<Guidance>, std::string> make_leader_guidance(const PathParams& path,
+                                                                           const LeaderGuidanceParams& params);
+
+}  // namespace flock::core

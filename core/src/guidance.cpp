@@ -1,0 +1,104 @@
+#include "flock/core/guidance.hpp"
+
+#include "flock/core/neighbours.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flock::core {
+namespace {
+
+class FollowerGuidance final : public Guidance {
+ public:
+  FollowerGuidance(std::unique_ptr<Controller> c, const FollowerGuidanceParams& p)
+      : controller_(std::move(c)), params_(p) {}
+
+  GuidanceOutput step(const VehicleState& self, std::span<const VehicleState> others, std::span<const Vec3>,
+                      double, double dt_s) override {
+    const auto sel = select_neighbours(self, others, params_.k_neighbours, params_.sensing_radius_m,
+                                       params_.leader_within_k);
+    std::optional<VehicleState> leader;
+    if (sel.has_leader) leader = sel.leader;
+    const auto out = controller_->step(self, sel.followers, leader, dt_s);
+    GuidanceOutput g;
+    g.velocity_cmd_mps = out.velocity_cmd_mps;
+    g.input_mps2 = out.input_mps2;
+    g.valid = out.valid;
+    g.braking = out.braking;
+    g.neighbour_ids.reserve(sel.followers.size() + 1);
+    for (const auto& n : sel.followers) g.neighbour_ids.push_back(n.id);
+    if (sel.has_leader) g.neighbour_ids.push_back(sel.leader.id);
+    return g;
+  }
+
+ private:
+  std::unique_ptr<Controller> controller_;
+  FollowerGuidanceParams params_;
+};
+
+class LeaderGuidance final : public Guidance {
+ public:
+  LeaderGuidance(std::unique_ptr<LeaderPath> path, const LeaderGuidanceParams& p) : path_(std::move(path)), p_(p) {}
+
+  void on_resume(const VehicleState& self, double now_s) override {
+    last_s_ = now_s;
+    if (!anchored_) {
+      offset_m_ = self.position_m - path_->at(0.0).position_m;
+      offset_m_.z() = 0.0;
+      anchored_ = true;
+    }
+  }
+
+  GuidanceOutput step(const VehicleState& self, std::span<const VehicleState>,
+                      std::span<const Vec3> passive_positions_m, double now_s, double dt_s) override {
+    if (!anchored_) on_resume(self, now_s);
+    // The path clock advances with the guided time, at most two periods per step (a stalled
+    // process does not jump ahead on its path).
+    path_time_s_ += std::clamp(now_s - last_s_, 0.0, 2.0 * dt_s);
+    last_s_ = now_s;
+    const auto ref = path_->at(path_time_s_);
+    Vec3 target = ref.position_m + offset_m_;
+    target.z() = self.position_m.z();
+    Vec3 ref_velocity = ref.velocity_mps;
+    ref_velocity.z() = 0.0;
+    const double lead_s = p_.command_lead_s > 0.0 ? p_.command_lead_s : dt_s;
+    const auto c = track_leader_path({target, ref_velocity}, self.position_m, self.velocity_mps,
+                                     p_.position_gain_per_s, p_.max_speed_mps, lead_s, passive_positions_m, p_.guard);
+    GuidanceOutput g;
+    g.velocity_cmd_mps = c.velocity_cmd_mps;
+    g.input_mps2 = c.input_mps2;
+    return g;
+  }
+
+ private:
+  std::unique_ptr<LeaderPath> path_;
+  LeaderGuidanceParams p_;
+  bool anchored_ = false;
+  Vec3 offset_m_ = Vec3::Zero();
+  double path_time_s_ = 0.0;
+  double last_s_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<Guidance> make_follower_guidance(std::unique_ptr<Controller> controller,
+                                                 const FollowerGuidanceParams& params) {
+  if (!controller) throw std::invalid_argument("make_follower_guidance: null controller");
+  return std::make_unique<FollowerGuidance>(std::move(controller), params);
+}
+
+std::expected<std::unique_ptr<Guidance>, std::string> make_leader_guidance(const PathParams& path,
+                                                                           const LeaderGuidanceParams& params) {
+  if (!(std::isfinite(params.position_gain_per_s) && params.position_gain_per_s >= 0.0))
+    return std::unexpected("leader position_gain_per_s must be finite and >= 0");
+  if (!(std::isfinite(params.max_speed_mps) && params.max_speed_mps > 0.0))
+    return std::unexpected("leader max_speed_mps must be finite and > 0");
+  if (!(std::isfinite(params.command_lead_s) && params.command_lead_s >= 0.0))
+    return std::unexpected("leader command_lead_s must be finite and >= 0");
+  auto p = make_path(path);
+  if (!p) return std::unexpected("leader path: " + p.error());
+  return std::make_unique<LeaderGuidance>(std::move(*p), params);
+}
+
+}  // namespace flock::core
