@@ -18,6 +18,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# The build tree mirrors the install layout (bin/ beside share/flock/), so a binary finds its data
+# relative to itself in both (common/.../data_dir.hpp): build/share/flock/* link to the sources.
+set(FLOCK_DATA_LAYOUT "presets=config/presets" "scenarios=config/scenarios" "dds=config/dds" "scripts=scripts")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/flock)
+foreach(entry ${FLOCK_DATA_LAYOUT})
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(GET pair 1 source)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${source} ${CMAKE_BINARY_DIR}/share/flock/${name} SYMBOLIC)
+endforeach()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOCK_NATIVE)
   add_compile_options(-march=native)
@@ -55,6 +66,17 @@ if(FLOCK_DDS_ENABLED)
   add_subdirectory(agent)
   add_subdirectory(leader)
 endif()
+
+# cmake --install build --prefix P: P/bin/flock-* and P/share/flock/{presets,scenarios,dds,scripts}.
+include(GNUInstallDirs)
+foreach(exe flock-agent flock-leader flock-sim flock-mocap-bridge flock-tello-bridge flock-ctl flock-swarm
+            flock-experiment)
+  if(TARGET ${exe})
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+install(DIRECTORY config/presets config/scenarios config/dds DESTINATION ${CMAKE_INSTALL_DATADIR}/flock)
+install(PROGRAMS scripts/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flock/scripts)
 
 if(FLOCK_BUILD_TESTS OR FLOCK_BUILD_BENCH OR FLOCK_BUILD_FUZZ)
   enable_testing()

@@ -5,17 +5,20 @@ target_include_directories(flock_parse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_compile_features(flock_parse PUBLIC cxx_std_23)
 set_target_properties(flock_parse PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# flock::data_dir — where the installed data is, relative to the executable (standard library only).
+add_library(flock_data_dir STATIC src/data_dir.cpp)
+add_library(flock::data_dir ALIAS flock_data_dir)
+target_include_directories(flock_data_dir PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(flock_data_dir PUBLIC cxx_std_23)
+set_target_properties(flock_data_dir PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(flock_config STATIC src/config.cpp src/flight_setup.cpp)
 add_library(flock::config ALIAS flock_config)
 target_include_directories(flock_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(flock_config PUBLIC flock::core flock::sim_models flock::parse)
-target_compile_definitions(flock_config PRIVATE
-  FLOCK_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/config/presets")
+target_link_libraries(flock_config PUBLIC flock::core flock::parse flock::data_dir)
 set_target_properties(flock_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(flock_runlog STATIC src/run_recorder.cpp)
 add_library(flock::runlog ALIAS flock_runlog)
 target_include_directories(flock_runlog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(flock_runlog PUBLIC flock::core)
-target_compile_definitions(flock_runlog PRIVATE
-  FLOCK_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_link_libraries(flock_runlog PUBLIC flock::core PRIVATE flock::data_dir)

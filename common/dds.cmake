@@ -18,6 +18,4 @@ add_library(flock_dds STATIC
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flock_dds
-  PUBLIC flock::idl flock::modes flock::core fastrtps spdlog::spdlog CLI11::CLI11)
-target_compile_definitions(flock_dds PRIVATE
-  FLOCK_SOURCE_DDS_PROFILE="${PROJECT_SOURCE_DIR}/config/dds/flock_profiles.xml")
+  PUBLIC flock::idl flock::modes flock::core fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE flock::data_dir)

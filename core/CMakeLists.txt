@@ -15,6 +15,7 @@ add_library(flock_core STATIC
   src/velocity_estimator.cpp
   src/jog.cpp
   src/guidance.cpp
+  src/vehicle_params.cpp
 )
 add_library(flock::core ALIAS flock_core)
 target_include_directories(flock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

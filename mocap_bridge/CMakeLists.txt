@@ -14,14 +14,8 @@ target_compile_features(flock_natnet PUBLIC cxx_std_23)
 target_link_libraries(flock_natnet PRIVATE flock::parse)
 set_target_properties(flock_natnet PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# flock::udp — POSIX IPv4 UDP sockets shared by both bridges (kept out of the fuzz build).
 # flock::natnet_client — the NatNet client over UDP (CONNECT, KEEPALIVE, multicast join).
 if(NOT FLOCK_BUILD_FUZZ)
-  add_library(flock_udp STATIC udp/src/udp_socket.cpp)
-  add_library(flock::udp ALIAS flock_udp)
-  target_include_directories(flock_udp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/udp/include)
-  target_compile_features(flock_udp PUBLIC cxx_std_23)
-
   add_library(flock_natnet_client STATIC src/natnet_client.cpp)
   add_library(flock::natnet_client ALIAS flock_natnet_client)
   target_link_libraries(flock_natnet_client PUBLIC flock::natnet flock::udp)

@@ -19,6 +19,11 @@ if grep -qw fuzz_config <<<"${available}"; then
 else
   echo "run-fuzz: fuzz_config is not defined (flock_config missing); skipping it" >&2
 fi
+if grep -qw fuzz_cdr <<<"${available}"; then
+  targets+=(fuzz_cdr)
+else
+  echo "run-fuzz: fuzz_cdr is not defined (fastddsgen, fastcdr or spdlog missing); skipping it" >&2
+fi
 cmake --build "${build}" -j"${jobs}" --target "${targets[@]}"
 
 seed_dirs() {
@@ -37,6 +42,7 @@ seed_dirs() {
     fuzz_tello_link) echo "${repo}/tests/fuzz/corpus/tello_link" ;;
     fuzz_id_parsers) echo "${repo}/tests/fuzz/corpus/id_parsers" ;;
     fuzz_mode_machine) echo "${repo}/tests/fuzz/corpus/mode_machine" ;;
+    fuzz_cdr) echo "${repo}/tests/fuzz/corpus/cdr" ;;
     fuzz_config)
       local dir="${build}/seeds/config"
       mkdir -p "${dir}"

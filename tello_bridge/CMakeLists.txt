@@ -26,11 +26,3 @@ if(FLOCK_DDS_ENABLED AND TARGET flock_dds)
   add_executable(flock-tello-bridge app/main.cpp app/tello_bridge_node.cpp)
   target_link_libraries(flock-tello-bridge PRIVATE flock::tello_udp flock::dds flock::config)
 endif()
-
-# flock::virtual_lab — emulated Motive + emulated Tellos for `flock-sim --emulate-lab` (lab/).
-if(NOT FLOCK_BUILD_FUZZ)
-  add_library(flock_virtual_lab STATIC lab/src/virtual_lab.cpp)
-  add_library(flock::virtual_lab ALIAS flock_virtual_lab)
-  target_include_directories(flock_virtual_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lab/include)
-  target_link_libraries(flock_virtual_lab PUBLIC flock::natnet_server flock::tello_udp)
-endif()

@@ -4,6 +4,13 @@ if(FLOCK_BUILD_FUZZ)
   return()
 endif()
 if(FLOCK_BUILD_TESTS)
+  # The dependency rule (README "Layout"), read from the includes and the CMake links.
+  find_program(FLOCK_LAYERING_PYTHON3 NAMES python3 REQUIRED)
+  add_test(NAME layering COMMAND ${FLOCK_LAYERING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py
+                                 ${PROJECT_SOURCE_DIR})
+  add_test(NAME layering_self_test
+           COMMAND ${FLOCK_LAYERING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py --self-test)
+  set_tests_properties(layering layering_self_test PROPERTIES LABELS unit)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(unit)

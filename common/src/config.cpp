@@ -1,5 +1,7 @@
 #include "flock/common/config.hpp"
 
+#include "flock/common/data_dir.hpp"
+
 #include "flock/common/number_parse.hpp"
 
 #include <algorithm>
@@ -142,12 +144,7 @@ std::expected<ConfigTable, ConfigError> read_config_file(const std::string& path
 }
 
 std::string preset_dir() {
-  if (const char* env = std::getenv("FLOCK_PRESET_DIR"); env && *env) return env;
-#ifdef FLOCK_SOURCE_PRESET_DIR
-  return FLOCK_SOURCE_PRESET_DIR;
-#else
-  return "config/presets";
-#endif
+  return common::data_path("presets", "FLOCK_PRESET_DIR");
 }
 
 std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
@@ -303,8 +300,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
 }
 
 std::string scenario_dir() {
-  if (const char* env = std::getenv("FLOCK_SCENARIO_DIR"); env && *env) return env;
-  return (std::filesystem::path(preset_dir()).parent_path() / "scenarios").string();
+  return common::data_path("scenarios", "FLOCK_SCENARIO_DIR");
 }
 
 namespace {

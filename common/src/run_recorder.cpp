@@ -1,5 +1,7 @@
 #include "flock/common/run_recorder.hpp"
 
+#include "flock/common/data_dir.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,9 +10,14 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+extern char** environ;
 
 namespace flock::common {
 namespace {
@@ -41,13 +48,34 @@ std::string python_for_plots() {
   return "python3";
 }
 
-std::string script_dir() {
-  if (const char* env = std::getenv("FLOCK_SCRIPT_DIR"); env && *env) return env;
-#ifdef FLOCK_SOURCE_SCRIPT_DIR
-  return FLOCK_SOURCE_SCRIPT_DIR;
-#else
-  return "scripts";
-#endif
+std::string script_dir() { return common::data_path("scripts", "FLOCK_SCRIPT_DIR"); }
+
+/// Runs argv (argv[0] looked up in PATH when it has no '/') with stdout and stderr to `log_path`,
+/// no shell in between, and waits for it.
+std::expected<void, std::string> run_plot_script(const std::vector<std::string>& argv, const std::string& log_path) {
+  // (<fcntl.h> declares `struct flock`, which clashes with namespace flock: the log is opened here.)
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(std::fopen(log_path.c_str(), "w"), &std::fclose);
+  if (!log) return std::unexpected("cannot write '" + log_path + "': " + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fileno(log.get()), STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fileno(log.get()), STDERR_FILENO);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = argv[0].find('/') == std::string::npos
+                     ? posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ)
+                     : posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return std::unexpected("cannot start '" + argv[0] + "': " + std::strerror(rc));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return std::unexpected(std::string("waitpid: ") + std::strerror(errno));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+  if (WIFEXITED(status)) return std::unexpected(argv[1] + " exited " + std::to_string(WEXITSTATUS(status)));
+  return std::unexpected(argv[1] + " was killed by signal " + std::to_string(WTERMSIG(status)));
 }
 
 constexpr double kFlushPeriod_s = 1.0;
@@ -290,10 +318,13 @@ std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir
     return std::unexpected(w.error());
   }
   if (plot) {
-    const std::string cmd = python_for_plots() + " '" + script_dir() + "/plot_run.py' '" + dir + "' --dt-target " +
-                            num(info_.desired_distance_m) + " > '" + dir + "/plot.log' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
-      return std::unexpected("plotting failed (see " + dir + "/plot.log); CSV and summary were written");
+    const std::string log = (fs::path(dir) / "plot.log").string();
+    if (auto p = run_plot_script({python_for_plots(), script_dir() + "/plot_run.py", dir, "--dt-target",
+                                  num(info_.desired_distance_m)},
+                                 log);
+        !p) {
+      return std::unexpected("plotting failed: " + p.error() + " (see " + log + "); CSV and summary were written");
+    }
   }
   return s;
 }

@@ -9,9 +9,15 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
+      <!-- healthy_check_timeout_ms: how long a writer waits on a shared-memory port whose reader
+           may have died before it gives the port up. Fast DDS's default, 1000 ms, stalled every
+           writer of a process that shared a port with a SIGKILLed one for a second (lab_tello_restart:
+           every pose 1.0 s late, two vehicles landed on pose-lost); 250 ms stays inside
+           pose_timeout_s + land_after_s (0.6 s). -->
       <transport_descriptor>
         <transport_id>shm</transport_id>
         <type>SHM</type>
+        <healthy_check_timeout_ms>250</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_loopback</transport_id>

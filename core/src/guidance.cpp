@@ -50,7 +50,7 @@ class LeaderGuidance final : public Guidance {
     }
   }
 
-  GuidanceOutput step(const VehicleState& self, std::span<const VehicleState>,
+  GuidanceOutput step(const VehicleState& self, std::span<const VehicleState> others,
                       std::span<const Vec3> passive_positions_m, double now_s, double dt_s) override {
     if (!anchored_) on_resume(self, now_s);
     // The path clock advances with the guided time, at most two periods per step (a stalled
@@ -63,8 +63,13 @@ class LeaderGuidance final : public Guidance {
     Vec3 ref_velocity = ref.velocity_mps;
     ref_velocity.z() = 0.0;
     const double lead_s = p_.command_lead_s > 0.0 ? p_.command_lead_s : dt_s;
+    // No potential steers the leader: it yields to whoever it would run into (a follower ahead
+    // that cannot get out of the way in time), relative to that vehicle's motion.
+    moving_.clear();
+    for (const auto& o : others) moving_.push_back({o.position_m, o.velocity_mps});
     const auto c = track_leader_path({target, ref_velocity}, self.position_m, self.velocity_mps,
-                                     p_.position_gain_per_s, p_.max_speed_mps, lead_s, passive_positions_m, p_.guard);
+                                     p_.position_gain_per_s, p_.max_speed_mps, lead_s, passive_positions_m, p_.guard,
+                                     moving_);
     GuidanceOutput g;
     g.velocity_cmd_mps = c.velocity_cmd_mps;
     g.input_mps2 = c.input_mps2;
@@ -78,6 +83,7 @@ class LeaderGuidance final : public Guidance {
   Vec3 offset_m_ = Vec3::Zero();
   double path_time_s_ = 0.0;
   double last_s_ = 0.0;
+  std::vector<Airframe> moving_;  ///< scratch: the others as the guard sees them
 };
 
 }  // namespace

@@ -162,7 +162,8 @@ std::expected<std::vector<Vec3>, std::string> parse_waypoints(std::string_view t
 
 LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, const Vec3& velocity_mps,
                                 double gain_per_s, double max_speed_mps, double lead_s,
-                                std::span<const Vec3> passive_positions_m, const SeparationGuard& guard) {
+                                std::span<const Vec3> passive_positions_m, const SeparationGuard& guard,
+                                std::span<const Airframe> moving) {
   LeaderCommand c;
   c.velocity_cmd_mps = ref.velocity_mps + gain_per_s * (ref.position_m - position_m);
   const double v = c.velocity_cmd_mps.norm();
@@ -170,6 +171,7 @@ LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, c
   if (!passive_positions_m.empty()) {
     c.velocity_cmd_mps = limit_closing_speed(position_m, c.velocity_cmd_mps, passive_positions_m, guard);
   }
+  if (!moving.empty()) c.velocity_cmd_mps = limit_closing_speed(position_m, c.velocity_cmd_mps, moving, guard);
   if (lead_s > 0.0) c.input_mps2 = (c.velocity_cmd_mps - velocity_mps) / lead_s;
   return c;
 }

@@ -1,5 +1,7 @@
 #include "flock/common/dds/participant.hpp"
 
+#include "flock/common/data_dir.hpp"
+
 #include "flock/common/dds/logging.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -18,9 +20,6 @@
 #include <random>
 #include <set>
 
-#ifndef FLOCK_SOURCE_DDS_PROFILE
-#define FLOCK_SOURCE_DDS_PROFILE "config/dds/flock_profiles.xml"
-#endif
 
 namespace flock::dds {
 namespace {
@@ -70,12 +69,7 @@ void detail::report_incompatible_qos(const std::string& topic, const char* side,
       status.total_count);
 }
 
-std::string default_profiles_file() {
-  if (const char* env = std::getenv("FLOCK_DDS_PROFILES"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return FLOCK_SOURCE_DDS_PROFILE;
-}
+std::string default_profiles_file() { return common::data_path("dds/flock_profiles.xml", "FLOCK_DDS_PROFILES"); }
 
 std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
     const ParticipantOptions& options) {

@@ -1,5 +1,6 @@
-// The closing-speed limit toward passive airframes (core/separation_guard.hpp). Expected values
-// are worked out by hand from v·n ≤ max(0, d − d_stop)/τ with d_stop = 0.34 m, τ = 1 s.
+// The closing-speed limit toward passive and moving airframes (core/separation_guard.hpp). Expected
+// values are worked out by hand from v·n ≤ v_j·n + max(0, d − d_stop)/τ with d_stop = 0.34 m,
+// τ = 1 s (v_j = 0 for a passive airframe).
 #include "flock/core/leader_path.hpp"
 #include "flock/core/separation_guard.hpp"
 
@@ -35,6 +36,24 @@ TEST(SeparationGuard, MovingAwayOrFarAwayIsUntouched) {
   EXPECT_TRUE(guarded({-0.2, 0.0, 0.0}, {{0.3, 0.0, 0.0}}).isApprox(Vec3(-0.2, 0.0, 0.0)));
   // d = 2 m: allowed 1.66 m/s, far above 0.2 m/s.
   EXPECT_TRUE(guarded({0.2, 0.0, 0.0}, {{2.0, 0.0, 0.0}}).isApprox(Vec3(0.2, 0.0, 0.0)));
+}
+
+TEST(SeparationGuard, AVehicleFlyingWithUsCostsNothing) {
+  // A follower 0.3 m ahead (inside d_stop) flying the same 0.2 m/s: allowed 0.2 + 0 = 0.2 m/s.
+  const std::vector<Airframe> ahead{{{0.3, 0.0, 0.0}, {0.2, 0.0, 0.0}}};
+  EXPECT_TRUE(limit_closing_speed(Vec3::Zero(), Vec3(0.2, 0.0, 0.0), ahead, kGuard).isApprox(Vec3(0.2, 0.0, 0.0)));
+}
+
+TEST(SeparationGuard, ASlowerVehicleAheadIsClosedInOnOnlyByTheGapOverTau) {
+  // 0.5 m ahead at 0.05 m/s: allowed 0.05 + (0.5 − 0.34)/1 = 0.21 m/s, so 0.3 m/s becomes 0.21.
+  const std::vector<Airframe> ahead{{{0.5, 0.0, 0.0}, {0.05, 0.0, 0.0}}};
+  EXPECT_NEAR(limit_closing_speed(Vec3::Zero(), Vec3(0.3, 0.0, 0.0), ahead, kGuard).x(), 0.21, 1e-12);
+}
+
+TEST(SeparationGuard, AVehicleComingAtUsInsideTheStopDistanceIsBackedAwayFrom) {
+  // 0.3 m ahead coming back at 0.1 m/s: allowed −0.1 + 0 = −0.1 m/s, i.e. back off at 0.1 m/s.
+  const std::vector<Airframe> ahead{{{0.3, 0.0, 0.0}, {-0.1, 0.0, 0.0}}};
+  EXPECT_NEAR(limit_closing_speed(Vec3::Zero(), Vec3(0.2, 0.0, 0.0), ahead, kGuard).x(), -0.1, 1e-12);
 }
 
 TEST(SeparationGuard, DiagonalObstacleRemovesOnlyTheExcessAlongItsDirection) {

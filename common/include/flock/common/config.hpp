@@ -12,7 +12,7 @@
 #include "flock/core/mrf_params.hpp"
 #include "flock/core/olfati_saber.hpp"
 #include "flock/core/vasarhelyi.hpp"
-#include "flock/sim/vehicle_model.hpp"
+#include "flock/core/vehicle_params.hpp"
 
 #include <expected>
 #include <map>
@@ -74,7 +74,7 @@ struct Preset {
   core::MrfParams mrf;
   core::VasarhelyiParams vasarhelyi;
   core::OlfatiSaberParams olfati;
-  sim::VehicleModelParams vehicle;
+  core::VehicleModelParams vehicle;
   ScenarioParams scenario;
   FailsafeParams failsafe;
 };

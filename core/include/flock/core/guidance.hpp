@@ -4,7 +4,8 @@
 //  - a follower's guidance is a flocking controller (make_controller) on select_neighbours
 //    (k nearest within the sensing radius, plus the leader);
 //  - the leader's guidance tracks its reference path (track_leader_path): v* = v_ref + gain·(p_ref − p),
-//    cut to v_max, its closing speed toward passive airframes limited by a SeparationGuard. The path
+//    cut to v_max, its closing speed limited by a SeparationGuard toward passive airframes and,
+//    relative to their motion, toward the other vehicles (no potential steers the leader). The path
 //    runs on its own clock, which advances only while flying under guidance, and is anchored (in the
 //    horizontal plane) at the position where the leader first starts, so a restarted leader
 //    continues from where it is.

@@ -52,12 +52,14 @@ struct LeaderCommand {
   Vec3 input_mps2 = Vec3::Zero();
 };
 /// `passive_positions_m`: airframes that cannot get out of the way (lost, hovering blind, landing,
-/// motors off, waiting); the command's closing speed toward each is limited by `guard`
-/// (separation_guard.hpp) before the reported input is derived from it, so followers predict the
-/// leader as it really flies. Empty (the in-process runner, a healthy swarm): no effect.
+/// motors off, waiting); `moving`: the other vehicles as they fly. The command's closing speed
+/// toward each is limited by `guard` (separation_guard.hpp; toward a moving one relative to its
+/// motion) before the reported input is derived from it, so followers predict the leader as it
+/// really flies. Both empty: no effect.
 LeaderCommand track_leader_path(const PathSample& ref, const Vec3& position_m, const Vec3& velocity_mps,
                                 double gain_per_s, double max_speed_mps, double lead_s,
-                                std::span<const Vec3> passive_positions_m = {}, const SeparationGuard& guard = {});
+                                std::span<const Vec3> passive_positions_m = {}, const SeparationGuard& guard = {},
+                                std::span<const Airframe> moving = {});
 
 /// Waypoint file: one "x y [z]" per line in metres; '#' starts a comment. Errors name the line.
 std::expected<std::vector<Vec3>, std::string> parse_waypoints(std::string_view text);

@@ -8,6 +8,7 @@
 // A model never sees time on its own: advance() takes the step, set_velocity_command() the stamp.
 
 #include "flock/core/types.hpp"
+#include "flock/core/vehicle_params.hpp"
 
 #include <deque>
 #include <expected>
@@ -19,15 +20,7 @@ namespace flock::sim {
 
 using core::Vec3;
 
-struct VehicleModelParams {
-  std::string kind = "ideal";      ///< ideal | tello
-  double time_constant_s = 0.35;   ///< tello: τ of the velocity lag
-  double delay_s = 0.3;            ///< tello: pure command delay
-  double noise_mps = 0.0;          ///< tello: std-dev of velocity noise per sqrt(s)
-  double substep_s = 0.005;        ///< tello: integration sub-step
-  double max_speed_mps = 2.0;      ///< physical limit of the airframe
-  std::expected<void, core::ParamError> validate() const;
-};
+using core::VehicleModelParams;  ///< core/vehicle_params.hpp
 
 class VehicleModel {
  public:
