@@ -30,8 +30,8 @@ if find "$P" -type l | grep -q .; then fail "the install contains symbolic links
 env -u FLOCK_PRESET_DIR -u FLOCK_SCENARIO_DIR -u FLOCK_DDS_PROFILES -u FLOCK_SCRIPT_DIR -u FLOCK_DATA_DIR \
   unshare --mount --propagation private bash -c '
     set -euo pipefail
+    case "$2/" in "$1"/*) ;; *) mount -t tmpfs none "$2" ;; esac  # a build tree outside the sources
     mount -t tmpfs none "$1"
-    [ "$1" = "$2" ] || mount -t tmpfs none "$2"
     [ ! -e "$1/CMakeLists.txt" ] || { echo "FAIL: the source tree is still visible"; exit 1; }
     cd "$3"
     "$4/bin/flock-swarm" --vehicles 7 --duration "$5" --domain "$6" --swarm it-install --out run > swarm.out 2>&1
