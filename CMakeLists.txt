@@ -35,6 +35,7 @@ if(FLOCK_NATIVE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
 if(NOT FLOCK_BUILD_FUZZ)
   find_package(spdlog REQUIRED)
   find_package(CLI11 REQUIRED)

@@ -18,4 +18,5 @@ add_library(flock_dds STATIC
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flock_dds
-  PUBLIC flock::idl flock::modes flock::core fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE flock::data_dir)
+  PUBLIC flock::idl flock::modes flock::core fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE flock::data_dir
+  nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake g++ git pkg-config
-  libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
+  libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

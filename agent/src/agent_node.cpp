@@ -353,7 +353,7 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
     // Bring the neighbour to the instant of our own pose: on one clock, its state is older by
     // the phase between its step and ours (up to one period).
     core::VehicleState n = dds::to_core(o.state, planar);
-    const double lag_s = std::clamp(static_cast<double>(pose_->stamp_ns() - o.state.stamp_ns()) * 1e-9, 0.0,
+    const double lag_s = std::clamp(dds::stamp_difference_s(pose_->stamp_ns(), o.state.stamp_ns()), 0.0,
                                     preset_.failsafe.neighbour_timeout_s);
     // The neighbour flies v + u·t after its state (its command is v* = v + u*·Δt): the same
     // prediction core uses, over the lag.

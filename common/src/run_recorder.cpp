@@ -1,6 +1,7 @@
 #include "flock/common/run_recorder.hpp"
 
 #include "flock/common/data_dir.hpp"
+#include "flock/common/json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -255,41 +256,30 @@ RunSummary RunRecorder::summarize() const {
 }
 
 std::string summary_to_json(const RunSummary& s) {
-  std::ostringstream o;
-  auto str = [](const std::string& v) {
-    std::string out = "\"";
-    for (char c : v) {
-      if (c == '"' || c == '\\') out += '\\';
-      if (static_cast<unsigned char>(c) >= 0x20) out += c;
-    }
-    return out + "\"";
-  };
-  o << "{\n";
-  o << "  \"controller\": " << str(s.info.controller) << ",\n";
-  o << "  \"preset\": " << str(s.info.preset) << ",\n";
-  o << "  \"scenario\": " << str(s.info.scenario) << ",\n";
-  o << "  \"seed\": " << s.info.seed << ",\n";
-  o << "  \"vehicles\": " << s.vehicles << ",\n";
-  o << "  \"duration_s\": " << num(s.duration_s) << ",\n";
-  o << "  \"dt_s\": " << num(s.info.dt_s) << ",\n";
-  o << "  \"desired_distance_m\": " << num(s.info.desired_distance_m) << ",\n";
-  o << "  \"formation_time_s\": " << (s.formation_time_s ? num(*s.formation_time_s) : "null") << ",\n";
-  o << "  \"order_mean\": " << num(s.order_mean) << ",\n";
-  o << "  \"order_min\": " << num(s.order_min) << ",\n";
-  o << "  \"d_avg_mean_m\": " << num(s.d_avg_mean_m) << ",\n";
-  o << "  \"d_max_mean_m\": " << num(s.d_max_mean_m) << ",\n";
-  o << "  \"distance_error_m\": " << num(s.distance_error_m) << ",\n";
-  o << "  \"d_min_m\": " << num(s.d_min_m) << ",\n";
-  o << "  \"unsafe_steps\": " << s.unsafe_steps << ",\n";
-  o << "  \"effort_mean_mps2\": " << num(s.effort_mean_mps2) << ",\n";
-  o << "  \"effort_std_mps2\": " << num(s.effort_std_mps2) << ",\n";
-  o << "  \"path_length_mean_m\": " << num(s.path_length_mean_m);
-  if (s.step_time_us_median >= 0) o << ",\n  \"step_time_us_median\": " << num(s.step_time_us_median);
-  else o << ",\n  \"step_time_us_median\": null";
-  for (const auto& [k, v] : s.extras) o << ",\n  " << str(k) << ": " << num(v);
-  o << ",\n  \"interrupted\": " << (s.interrupted ? "true" : "false");
-  o << "\n}\n";
-  return o.str();
+  Json j = Json::object();
+  j["controller"] = s.info.controller;
+  j["preset"] = s.info.preset;
+  j["scenario"] = s.info.scenario;
+  j["seed"] = s.info.seed;
+  j["vehicles"] = s.vehicles;
+  j["duration_s"] = json_number(s.duration_s);
+  j["dt_s"] = json_number(s.info.dt_s);
+  j["desired_distance_m"] = json_number(s.info.desired_distance_m);
+  j["formation_time_s"] = s.formation_time_s ? json_number(*s.formation_time_s) : Json(nullptr);
+  j["order_mean"] = json_number(s.order_mean);
+  j["order_min"] = json_number(s.order_min);
+  j["d_avg_mean_m"] = json_number(s.d_avg_mean_m);
+  j["d_max_mean_m"] = json_number(s.d_max_mean_m);
+  j["distance_error_m"] = json_number(s.distance_error_m);
+  j["d_min_m"] = json_number(s.d_min_m);
+  j["unsafe_steps"] = s.unsafe_steps;
+  j["effort_mean_mps2"] = json_number(s.effort_mean_mps2);
+  j["effort_std_mps2"] = json_number(s.effort_std_mps2);
+  j["path_length_mean_m"] = json_number(s.path_length_mean_m);
+  j["step_time_us_median"] = s.step_time_us_median >= 0 ? json_number(s.step_time_us_median) : Json(nullptr);
+  for (const auto& [k, v] : s.extras) j[k] = json_number(v);
+  j["interrupted"] = s.interrupted;
+  return json_text(j);
 }
 
 std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir, bool plot,

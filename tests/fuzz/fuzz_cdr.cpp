@@ -37,7 +37,7 @@ bool within(const msg::Vector3& v, double limit) {
 }
 bool id_ok(std::uint32_t id) { return id >= 1 && id <= kLimits.max_id; }
 bool stamp_ok(std::int64_t stamp_ns) {
-  return static_cast<double>(stamp_ns - kNowNs) * 1e-9 <= kLimits.max_future_stamp_s;
+  return (static_cast<double>(stamp_ns) - static_cast<double>(kNowNs)) * 1e-9 <= kLimits.max_future_stamp_s;
 }
 
 template <typename T>

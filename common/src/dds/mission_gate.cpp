@@ -42,21 +42,21 @@ bool MissionGate::admit(const msg::MissionCommand& m, const eprosima::fastdds::d
 }
 
 MissionVerdict MissionGate::check(const msg::MissionCommand& m, const WriterGuid& writer, std::int64_t now_wall_ns) {
-  const std::int64_t ahead_ns = m.stamp_ns() - now_wall_ns;
-  const bool future = ahead_ns > max_future_ns_;
+  const double ahead_s = stamp_difference_s(m.stamp_ns(), now_wall_ns);
+  const bool future = ahead_s > static_cast<double>(max_future_ns_) * 1e-9;
   const auto seen = last_seq_.find(writer);
   if (m.kind() == msg::MISSION_EMERGENCY_STOP) {
     if (seen == last_seq_.end() || m.seq() > seen->second) last_seq_[writer] = m.seq();
     if (!future) return {true, false, {}};
     return {true, true,
             fmt::format("EMERGENCY_STOP from writer {} is stamped {:.3f} s in the future; obeyed anyway",
-                        to_string(writer), static_cast<double>(ahead_ns) * 1e-9)};
+                        to_string(writer), ahead_s)};
   }
   if (future) {
     return {false, true,
             fmt::format("mission {} (seq {}) from writer {} refused: stamped {:.3f} s in the future "
                         "(limit {:.3f} s); check that host's clock",
-                        kind_name(m.kind()), m.seq(), to_string(writer), static_cast<double>(ahead_ns) * 1e-9,
+                        kind_name(m.kind()), m.seq(), to_string(writer), ahead_s,
                         static_cast<double>(max_future_ns_) * 1e-9)};
   }
   if (seen != last_seq_.end() && m.seq() <= seen->second) {

@@ -1,26 +1,12 @@
 #include "flock/common/dds/status_file.hpp"
 
+#include "flock/common/json.hpp"
+
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <fstream>
 
 namespace flock::dds {
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", c);
-        else out += c;
-    }
-  }
-  return out;
-}
 
 void StatusFile::set(const std::string& key, double value) {
   std::lock_guard lock(mutex_);
@@ -39,20 +25,17 @@ void StatusFile::event(double t_s, const std::string& text) {
 
 bool StatusFile::write() const {
   if (path_.empty()) return true;
-  std::string json = "{\n";
+  common::Json doc = common::Json::object();
   {
     std::lock_guard lock(mutex_);
-    for (const auto& [k, v] : strings_) json += fmt::format("  \"{}\": \"{}\",\n", json_escape(k), json_escape(v));
-    for (const auto& [k, v] : numbers_) {
-      json += fmt::format("  \"{}\": {},\n", json_escape(k), !std::isfinite(v) ? std::string("null") : std::abs(v) >= 1e6 ? fmt::format("{:.4f}", v) : fmt::format("{:.9g}", v));
-    }
-    json += "  \"events\": [";
-    for (std::size_t i = 0; i < events_.size(); ++i) {
-      json += fmt::format("{}\n    {{\"t_s\": {:.4f}, \"text\": \"{}\"}}", i ? "," : "", events_[i].first,
-                          json_escape(events_[i].second));
-    }
-    json += "\n  ]\n}\n";
+    for (const auto& [k, v] : strings_) doc[k] = v;
+    // Nine significant digits as before: large values (wall-clock stamps) keep 4 decimals.
+    for (const auto& [k, v] : numbers_) doc[k] = common::json_number(v, std::abs(v) >= 1e6 ? 4 : 9);
+    common::Json events = common::Json::array();
+    for (const auto& [t_s, text] : events_) events.push_back({{"t_s", common::json_number(t_s, 4)}, {"text", text}});
+    doc["events"] = std::move(events);
   }
+  const std::string json = common::json_text(doc);
   const std::string tmp = path_ + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);

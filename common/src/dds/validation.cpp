@@ -28,7 +28,7 @@ std::optional<Rejection> check_vec(const msg::Vector3& v, double limit, std::str
 }
 
 std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, const ValidationLimits& l) {
-  const double ahead_s = static_cast<double>(stamp_ns - now_ns) * 1e-9;
+  const double ahead_s = stamp_difference_s(stamp_ns, now_ns);
   if (ahead_s > l.max_future_stamp_s) {
     return Rejection{RejectReason::kOutOfRange,
                      fmt::format("stamp {:.3f} s in the future (limit {:.3f} s)", ahead_s, l.max_future_stamp_s)};
@@ -73,6 +73,12 @@ std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits
     return Rejection{RejectReason::kOutOfRange,
                      fmt::format("role {}, mode {} or reason {} out of range", static_cast<std::uint32_t>(s.role()),
                                  static_cast<std::uint32_t>(s.mode()), static_cast<std::uint32_t>(s.reason()))};
+  }
+  // The IDL bounds the list (sequence<unsigned long, 32>), but fastcdr 1 reads any length: a sample
+  // with more would reach the monitor's CSV and every consumer unbounded (found by fuzz_cdr).
+  if (s.neighbour_ids().size() > kMaxNeighbourIds) {
+    return Rejection{RejectReason::kOutOfRange,
+                     fmt::format("{} neighbour ids, the IDL allows {}", s.neighbour_ids().size(), kMaxNeighbourIds)};
   }
   return std::nullopt;
 }

@@ -112,6 +112,26 @@ TEST(Validation, StateOfUnknownReasonOrRoleRejected) {
   EXPECT_TRUE(validate(s, ValidationLimits{}, kNowNs).has_value());
 }
 
+TEST(Validation, StateWithMoreNeighboursThanTheIdlBoundRejected) {
+  // idl/flock_msgs.idl: sequence<unsigned long, 32> neighbour_ids; fastcdr 1 does not enforce it.
+  auto s = good_state();
+  s.neighbour_ids(std::vector<std::uint32_t>(32, 2));
+  EXPECT_FALSE(validate(s, ValidationLimits{}, kNowNs).has_value());
+  s.neighbour_ids(std::vector<std::uint32_t>(33, 2));
+  const auto r = validate(s, ValidationLimits{}, kNowNs);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->reason, RejectReason::kOutOfRange);
+}
+
+TEST(Validation, StampsAtTheEndsOfInt64DoNotOverflow) {
+  // An outside stamp of INT64_MIN or INT64_MAX (fuzz_cdr found the overflow of stamp - now).
+  auto c = good_command();
+  c.stamp_ns(std::numeric_limits<std::int64_t>::min());
+  EXPECT_FALSE(validate(c, ValidationLimits{}, kNowNs).has_value());  // far in the past: not refused here
+  c.stamp_ns(std::numeric_limits<std::int64_t>::max());
+  EXPECT_TRUE(validate(c, ValidationLimits{}, kNowNs).has_value());  // far in the future: refused
+}
+
 TEST(Validation, FutureStampsRejected) {
   ValidationLimits l;
   l.max_future_stamp_s = 1.0;

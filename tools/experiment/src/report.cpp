@@ -1,5 +1,7 @@
 #include "flock/experiment/report.hpp"
 
+#include "flock/common/json.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -77,21 +79,25 @@ double effort_ratio(const std::vector<ControllerRuns>& all) {
 
 std::string comparison_json(const std::string& preset, const std::string& scenario,
                             const std::vector<ControllerRuns>& all) {
-  std::ostringstream o;
-  o << "{\n  \"preset\": \"" << preset << "\",\n  \"scenario\": \"" << scenario << "\",\n";
-  o << "  \"controllers\": {\n";
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    Aggregate a = aggregate(all[i]);
-    o << "    \"" << all[i].controller << "\": {\n";
-    o << "      \"seeds\": " << a.seeds << ",\n      \"seeds_formed\": " << a.formed << ",\n";
-    o << "      \"worst_d_min_m\": " << num(a.worst_d_min_m) << ",\n";
-    o << "      \"worst_order_mean\": " << num(a.worst_order_mean) << ",\n";
-    o << "      \"max_unsafe_steps\": " << a.max_unsafe_steps;
-    for (const auto& [k, v] : a.mean) o << ",\n      \"" << k << "\": " << num(v);
-    o << "\n    }" << (i + 1 < all.size() ? "," : "") << "\n";
+  using common::json_number;
+  common::Json j = common::Json::object();
+  j["preset"] = preset;
+  j["scenario"] = scenario;
+  common::Json controllers = common::Json::object();
+  for (const auto& runs : all) {
+    Aggregate a = aggregate(runs);
+    common::Json c = common::Json::object();
+    c["seeds"] = a.seeds;
+    c["seeds_formed"] = a.formed;
+    c["worst_d_min_m"] = json_number(a.worst_d_min_m);
+    c["worst_order_mean"] = json_number(a.worst_order_mean);
+    c["max_unsafe_steps"] = a.max_unsafe_steps;
+    for (const auto& [k, v] : a.mean) c[k] = json_number(v);
+    controllers[runs.controller] = std::move(c);
   }
-  o << "  },\n  \"effort_ratio_vasarhelyi_over_mrf\": " << num(effort_ratio(all)) << "\n}\n";
-  return o.str();
+  j["controllers"] = std::move(controllers);
+  j["effort_ratio_vasarhelyi_over_mrf"] = json_number(effort_ratio(all));
+  return common::json_text(j);
 }
 
 std::string comparison_markdown(const std::string& preset, const std::string& scenario,

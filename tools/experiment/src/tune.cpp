@@ -1,6 +1,9 @@
 #include "flock/experiment/commands.hpp"
 #include "flock/experiment/experiment.hpp"
 
+#include "flock/common/json.hpp"
+#include "flock/common/run_recorder.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -122,23 +125,32 @@ int tune_command(const CommonArgs& args, const std::string& controller, int budg
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(args.out_dir, ec);
-  std::ofstream js(fs::path(args.out_dir) / "tune.json");
-  js << "{\n  \"controller\": \"" << controller << "\",\n  \"budget\": " << budget << ",\n  \"seeds\": " << seeds
-     << ",\n  \"first_seed\": " << first_seed << ",\n  \"best_trial\": " << best << ",\n  \"trials\": [\n";
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    const auto& t = trials[i];
-    js << "    {\"score\": " << fmt(t.score) << ", \"feasible\": " << (t.feasible ? "true" : "false")
-       << ", \"order_mean\": " << fmt(t.order) << ", \"distance_error_m\": " << fmt(t.error_m)
-       << ", \"d_min_m\": " << fmt(t.d_min_m) << ", \"formed\": " << t.formed << ", \"effort_mean_mps2\": "
-       << fmt(t.effort) << ", \"params\": {";
-    bool first = true;
-    for (const auto& [k, v] : t.values) {
-      js << (first ? "" : ", ") << "\"" << k << "\": " << v.value;
-      first = false;
-    }
-    js << "}}" << (i + 1 < trials.size() ? "," : "") << "\n";
+  using common::json_number;
+  common::Json doc = common::Json::object();
+  doc["controller"] = controller;
+  doc["budget"] = budget;
+  doc["seeds"] = seeds;
+  doc["first_seed"] = first_seed;
+  doc["best_trial"] = best;
+  common::Json list = common::Json::array();
+  for (const auto& t : trials) {
+    common::Json params = common::Json::object();
+    for (const auto& [k, v] : t.values) params[k] = json_number(std::strtod(v.value.c_str(), nullptr));
+    list.push_back({{"score", json_number(t.score)},
+                    {"feasible", t.feasible},
+                    {"order_mean", json_number(t.order)},
+                    {"distance_error_m", json_number(t.error_m)},
+                    {"d_min_m", json_number(t.d_min_m)},
+                    {"formed", t.formed},
+                    {"effort_mean_mps2", json_number(t.effort)},
+                    {"params", std::move(params)}});
   }
-  js << "  ]\n}\n";
+  doc["trials"] = std::move(list);
+  if (auto w = common::write_file_atomically((fs::path(args.out_dir) / "tune.json").string(), common::json_text(doc));
+      !w) {
+    std::cerr << "flock-experiment: " << w.error() << "\n";
+    return 1;
+  }
   std::ofstream conf(fs::path(args.out_dir) / "best.conf");
   conf << "# best of " << budget << " trials for " << controller << " (score " << fmt(trials[best].score)
        << "); trial 0 is the preset unchanged\n";

@@ -3,6 +3,7 @@
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/status_file.hpp"
+#include "flock/common/json.hpp"
 #include "flock/common/number_parse.hpp"
 #include "flock/swarm/monitor.hpp"
 #include "flock/swarm/supervisor.hpp"
@@ -34,26 +35,22 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
 std::expected<void, std::string> write_supervisor_json(const std::string& path, const Supervisor& sup,
                                                       const std::vector<Fault>& faults, double start_wall_s,
                                                       bool interrupted) {
-  std::ostringstream o;
-  o << "{\n  \"start_wall_s\": " << fmt::format("{:.4f}", start_wall_s) << ",\n";
-  o << "  \"interrupted\": " << (interrupted ? "true" : "false") << ",\n";
-  o << "  \"unexpected_exits\": " << sup.unexpected_exits() << ",\n  \"children\": [";
-  bool first = true;
+  common::Json doc = common::Json::object();
+  doc["start_wall_s"] = common::json_number(start_wall_s, 4);
+  doc["interrupted"] = interrupted;
+  doc["unexpected_exits"] = sup.unexpected_exits();
+  common::Json children = common::Json::array();
   for (const auto& [name, rec] : sup.children()) {
-    o << (first ? "" : ",") << "\n    {\"name\": \"" << dds::json_escape(name) << "\", \"starts\": " << rec.starts
-      << ", \"last_exit\": \"" << dds::json_escape(rec.last_exit) << "\", \"expected_exit\": "
-      << (rec.expected_exit ? "true" : "false") << "}";
-    first = false;
+    children.push_back(
+        {{"name", name}, {"starts", rec.starts}, {"last_exit", rec.last_exit}, {"expected_exit", rec.expected_exit}});
   }
-  o << "\n  ],\n  \"faults\": [";
-  first = true;
+  doc["children"] = std::move(children);
+  common::Json list = common::Json::array();
   for (const auto& f : faults) {
-    o << (first ? "" : ",") << "\n    {\"t_s\": " << f.t_s << ", \"action\": \"" << f.action << "\", \"id\": " << f.id
-      << ", \"done\": " << (f.done ? "true" : "false") << "}";
-    first = false;
+    list.push_back({{"t_s", common::json_number(f.t_s)}, {"action", f.action}, {"id", f.id}, {"done", f.done}});
   }
-  o << "\n  ]\n}\n";
-  return common::write_file_atomically(path, o.str());
+  doc["faults"] = std::move(list);
+  return common::write_file_atomically(path, common::json_text(doc));
 }
 
 /// An earlier run in `dir` is refused, or with `force` deleted (its logs and status too unless attached).

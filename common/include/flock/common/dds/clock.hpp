@@ -14,6 +14,12 @@ inline std::int64_t wall_now_ns() {
       .count();
 }
 
+/// later_ns − earlier_ns in seconds, for stamps that came from outside: computed in double, since
+/// the difference of two arbitrary int64 stamps overflows int64 (found by fuzz_cdr).
+inline double stamp_difference_s(std::int64_t later_ns, std::int64_t earlier_ns) {
+  return (static_cast<double>(later_ns) - static_cast<double>(earlier_ns)) * 1e-9;
+}
+
 inline double mono_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

@@ -28,6 +28,5 @@ class StatusFile {
   std::vector<std::pair<double, std::string>> events_;
 };
 
-std::string json_escape(const std::string& s);
 
 }  // namespace flock::dds

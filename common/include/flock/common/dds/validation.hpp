@@ -27,6 +27,9 @@ namespace flock::dds {
 enum class RejectReason { kNotFinite, kOutOfRange, kBadId, kDuplicateId };
 std::string_view to_string(RejectReason r);
 
+/// UavState.neighbour_ids is sequence<unsigned long, 32> in idl/flock_msgs.idl.
+inline constexpr std::size_t kMaxNeighbourIds = 32;
+
 struct ValidationLimits {
   double max_abs_position_m = 1000.0;
   double max_speed_mps = 20.0;
