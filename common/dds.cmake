@@ -14,6 +14,7 @@ add_library(flock_dds STATIC
   src/dds/cli.cpp
   src/dds/status_file.cpp
   src/dds/mission_gate.cpp
+  src/dds/names.cpp
 )
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -5,6 +5,7 @@ packages=(
   build-essential cmake g++ git pkg-config
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy

@@ -1,8 +1,9 @@
-# Unit tests of the DDS layer's pure parts (no network): mode machine, sample validation.
+# Unit tests of the DDS layer's pure parts (no network): mode machine, sample validation, names.
 add_executable(flock_dds_unit_tests
   ${CMAKE_CURRENT_LIST_DIR}/dds/mode_machine_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dds/validation_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/dds/mission_gate_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/dds/mission_gate_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dds/names_test.cpp)
 target_link_libraries(flock_dds_unit_tests PRIVATE flock::modes flock::dds GTest::gtest_main)
 gtest_discover_tests(flock_dds_unit_tests PROPERTIES LABELS "unit;dds")
 

@@ -15,6 +15,9 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
       ->capture_default_str();
   app.add_option("--dds-profiles-file", o.profiles_file,
                  "Fast DDS XML profiles file (default: $FLOCK_DDS_PROFILES or config/dds/flock_profiles.xml)");
+  app.add_flag("--ros2-names", o.ros2_names,
+               "ROS 2 names: topics rt/<swarm>/<topic>, types flock_msgs::msg::dds_::<Type>_, no partition "
+               "(every process of a swarm must agree; docs/interop.md)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   app.add_option("--preset", o.preset, "Preset name or .conf path (config/presets)")->capture_default_str();
   app.add_option("--dds-drop-data-percent", o.drop_data_percent,
@@ -36,13 +39,14 @@ CLI::Validator finite_in(double min, double max) {
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,
                                                                     const std::string& node_name) {
   if (auto lvl = set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
-  if (o.swarm.empty()) return std::unexpected(std::string("--swarm must not be empty"));
+  if (auto named = check_swarm_name(Naming{o.ros2_names, o.swarm}); !named) return std::unexpected(named.error());
   ParticipantOptions p;
   p.domain_id = o.domain_id;
   p.swarm = o.swarm;
   p.profile = o.profile;
   p.profiles_file = o.profiles_file;
   p.node_name = node_name;
+  p.ros2_names = o.ros2_names;
   p.drop_data_percent = o.drop_data_percent;
   p.state_delay_s = o.state_delay_s;
   return p;

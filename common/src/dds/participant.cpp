@@ -3,6 +3,7 @@
 #include "flock/common/data_dir.hpp"
 
 #include "flock/common/dds/logging.hpp"
+#include "flock/common/dds/names.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -13,8 +14,6 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
-
-#include <flock/msg/flock_msgsTypeObject.h>
 
 #include <cstdlib>
 #include <random>
@@ -78,9 +77,6 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
                                                           : options.profiles_file;
   if (auto loaded = load_profiles_once(file); !loaded) return std::unexpected(loaded.error());
 
-  static std::once_flag type_objects;
-  std::call_once(type_objects, [] { registerflock_msgsTypes(); });  // needed by SQL content filters
-
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile(options.profile, pqos) != ReturnCode_t::RETCODE_OK) {
@@ -88,6 +84,9 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
                                                            "' in '" + file + "'"});
   }
   pqos.name(options.node_name);
+  if (auto named = check_swarm_name(options.naming()); !named) {
+    return std::unexpected(DdsError{DdsErrc::kProfile, named.error()});
+  }
   if (options.drop_data_percent < 0 || options.drop_data_percent > 100) {
     return std::unexpected(DdsError{DdsErrc::kProfile, "drop_data_percent " + std::to_string(options.drop_data_percent) +
                                                            " must be in 0..100"});
@@ -129,22 +128,25 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
                                    std::to_string(options.domain_id) + " with profile '" +
                                    options.profile + "'"});
   }
+  // Plain names: the swarm is the partition. ROS 2 names: no partition (ROS 2 uses none); the
+  // swarm is the topics' namespace instead.
+  const std::string partition = dds_partition(options.naming());
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  pub_qos.partition().push_back(options.swarm.c_str());
+  if (!partition.empty()) pub_qos.partition().push_back(partition.c_str());
   self->publisher_ = self->participant_->create_publisher(pub_qos);
   if (self->publisher_ == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot create the publisher for swarm '" +
                                                              options.swarm + "'"});
   }
   fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  sub_qos.partition().push_back(options.swarm.c_str());
+  if (!partition.empty()) sub_qos.partition().push_back(partition.c_str());
   self->subscriber_ = self->participant_->create_subscriber(sub_qos);
   if (self->subscriber_ == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kSubscriber, "cannot create the subscriber for swarm '" +
                                                               options.swarm + "'"});
   }
-  log->debug("participant '{}' on domain {} (profile '{}', swarm '{}')", options.node_name,
-             options.domain_id, options.profile, options.swarm);
+  log->debug("participant '{}' on domain {} (profile '{}', swarm '{}', {} names)", options.node_name,
+             options.domain_id, options.profile, options.swarm, options.ros2_names ? "ROS 2" : "plain");
   return self;
 }
 
@@ -160,15 +162,26 @@ std::expected<fdds::Topic*, DdsError> Participant::find_or_create_topic(
   std::lock_guard lock(mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
   fdds::TypeSupport type(make_type());
-  const std::string type_name = type.get_type_name();
+  const std::string type_name = dds_type_name(type.get_type_name(), options_.naming());
+  type->setName(type_name.c_str());
+  // No type information in discovery (PID 0x75 TYPE_INFORMATION, 0x72 TYPE_OBJECT): Fast DDS 2.9
+  // encodes it in a way Cyclone DDS rejects, which hides every endpoint from it. Matching is by
+  // type name, as in DDS before XTypes.
+  type->auto_fill_type_information(false);
+  type->auto_fill_type_object(false);
+  // ROS 2 names: keyless, as the types ROS 2 builds from .msg files are. Fast DDS matches a keyed
+  // endpoint only with a keyed one (topic kind), so keyed writers would be invisible to ROS 2.
+  // What the keys gave becomes per topic instead of per vehicle (docs/interop.md).
+  if (options_.ros2_names) type->m_isGetKeyDefined = false;
   if (participant_->find_type(type_name).empty()) {
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       return std::unexpected(DdsError{DdsErrc::kType, "cannot register type '" + type_name + "'"});
     }
   }
-  fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  const std::string topic_name = dds_topic_name(name, options_.naming());
+  fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
-    return std::unexpected(DdsError{DdsErrc::kTopic, "cannot create topic '" + name + "'"});
+    return std::unexpected(DdsError{DdsErrc::kTopic, "cannot create topic '" + topic_name + "'"});
   }
   topics_[name] = topic;
   return topic;

@@ -2,12 +2,17 @@
 // benchmark. `--pong` answers every MocapPose with a VelocityCommand carrying its stamp;
 // `--ping` publishes poses at --rate-hz for --duration s and reports the round trip
 // (p50/p99, µs) as JSON on stdout. Both use the same participant factory and profiles as the nodes.
+// Both read through a SQL content filter ("id = N"), which needs the types' TypeObjects: this probe
+// alone registers them (flock::idl_typeobject). Like every participant it announces no type
+// information (auto_fill off in Participant), so it stays readable by other vendors; with
+// --ros2-names the renamed types have no TypeObject and the filter falls back to the plain topic.
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/run_shell.hpp"
 
 #include <CLI/CLI.hpp>
+#include <flock/msg/flock_msgsTypeObject.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -37,6 +42,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
+  registerflock_msgsTypes();  // before any participant: the SQL filter looks the types up
   auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping");
   if (!opts) return std::fprintf(stderr, "%s\n", opts.error().c_str()), 2;
   auto p = flock::dds::Participant::create(*opts);

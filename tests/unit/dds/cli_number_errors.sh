@@ -36,5 +36,7 @@ expect tello-land-before-hover "--land-after-s 0.1 must be greater than --hover-
   --drone 2=127.0.0.1 --hover-after-s 0.5 --land-after-s 0.1
 expect mocap-body-id "vehicle id '300' must be in 1..254" flock-mocap-bridge "${D[@]}" --body 1:300
 expect mocap-rate-inf "'inf' is not a finite number" flock-mocap-bridge "${D[@]}" --body 1:2 --mocap-rate-hz inf
+expect agent-ros2-swarm "--swarm 'it-swarm' is not a ROS 2 namespace name" flock-agent --domain $((139 + ${FLOCK_TEST_DOMAIN_SHIFT:-0})) \
+  --swarm it-swarm --ros2-names --id 2
 expect agent-id-check-nan "'nan' is not a finite number" flock-agent "${D[@]}" --id 2 --id-check-s nan
 [ "$fails" -eq 0 ] || { echo "$fails case(s) failed"; exit 1; }

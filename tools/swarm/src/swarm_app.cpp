@@ -26,6 +26,7 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
     a.push_back("--dds-profiles-file");
     a.push_back(c.profiles_file);
   }
+  if (c.ros2_names) a.push_back("--ros2-names");
   if (c.drop_data_percent > 0) a.insert(a.end(), {"--dds-drop-data-percent", std::to_string(c.drop_data_percent)});
   if (c.state_delay_s > 0) a.insert(a.end(), {"--dds-state-delay-s", fmt::format("{}", c.state_delay_s)});
   return a;

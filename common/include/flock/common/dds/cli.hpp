@@ -1,6 +1,6 @@
 #pragma once
 // Flags every DDS process shares (--config, --domain, --swarm, --dds-profile, --dds-profiles-file,
-// --log-level, --preset) and the start-up that goes with them. A --config file holds the same
+// --ros2-names, --log-level, --preset) and the start-up that goes with them. A --config file holds the same
 // flags as "name = value" lines (CLI11 INI/TOML); flags given on the command line override it.
 
 #include "flock/common/dds/participant.hpp"
@@ -19,6 +19,7 @@ struct CommonOptions {
   std::string profiles_file;
   std::string log_level = "info";
   std::string preset = "paper-tuned";
+  bool ros2_names = false;     ///< ROS 2 topic and type names (names.hpp); `ros2-names = true` in a --config file
   int drop_data_percent = 0;   ///< fault injection (tests): see ParticipantOptions
   double state_delay_s = 0.0;  ///< fault injection (tests): see ParticipantOptions
 };

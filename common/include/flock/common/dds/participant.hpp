@@ -2,12 +2,14 @@
 // One DDS participant per process, built from an XML profile (config/dds/flock_profiles.xml):
 // the profile chooses the transport and discovery (loopback/SHM, LAN multicast, LAN unicast with
 // initial peers, Discovery Server client, UDP-only); the domain id and the swarm name (a DDS
-// partition on the one publisher and subscriber) come from flags. Every create_* is checked, and
+// partition on the one publisher and subscriber, or with ROS 2 names the topics' namespace) come
+// from flags. Types are registered without type information (docs/interop.md). Every create_* is checked, and
 // teardown is delete_contained_entities() then delete_participant(). Writers and readers returned
 // here are handles owned by the participant: they are valid until the Participant is destroyed,
 // and reader callbacks stop before the destructor returns. Callbacks run on Fast DDS threads.
 
 #include "flock/common/dds/error.hpp"
+#include "flock/common/dds/names.hpp"
 #include "flock/common/dds/topics.hpp"
 
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
@@ -44,15 +46,20 @@ namespace fdds = eprosima::fastdds::dds;
 
 struct ParticipantOptions {
   int domain_id = 0;
-  std::string swarm = "flock";       ///< DDS partition; separates swarms on one domain
+  std::string swarm = "flock";       ///< DDS partition (ROS 2 names: namespace); separates swarms on one domain
   std::string profile = "loopback";  ///< participant profile name in the XML file
   std::string profiles_file;         ///< empty: default_profiles_file()
   std::string node_name = "flock";   ///< participant name, shown by discovery tools
+  /// ROS 2 topic and type names (rt/<swarm>/state, flock_msgs::msg::dds_::UavState_) and no
+  /// partition, instead of the plain ones (names.hpp, docs/interop.md).
+  bool ros2_names = false;
   /// Fault injection for tests: the sending UDP transport drops this share of RTPS DATA messages
   /// (Fast DDS's test_UDPv4Transport, dropDataMessagesPercentage). Needs a UDP-only profile.
   int drop_data_percent = 0;
   /// Fault injection for tests: every sample read on the 'state' topic reaches its callback this late.
   double state_delay_s = 0.0;
+
+  Naming naming() const { return Naming{ros2_names, swarm}; }
 };
 
 /// $FLOCK_DDS_PROFILES if set, else the source tree's config/dds/flock_profiles.xml.

@@ -3,7 +3,8 @@
 // QoS of each endpoint. Deadlines depend on the control period, so they are the one QoS set in code:
 // deadline = deadline_periods × period (pose: the control period, since pose sources publish at
 // least that fast). Everything else (reliability, history, durability, liveliness) lives in
-// config/dds/flock_profiles.xml under "<topic>_writer" / "<topic>_reader".
+// config/dds/flock_profiles.xml under "<topic>_writer" / "<topic>_reader". kName is the swarm's name
+// of the topic and of its profiles; the DDS topic and type names derive from it (names.hpp).
 
 #include <flock/msg/flock_msgsPubSubTypes.h>
 
@@ -52,7 +53,8 @@ struct EndpointOptions {
   /// Reader only: SQL content filter on the topic (e.g. "id = 3"), applied writer-side where the
   /// transport allows. A filter Fast DDS refuses falls back to the plain topic with a warning.
   /// The nodes do not use it: Fast DDS 2.9's writer-side filtering crashed pose writers (see
-  /// agent_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it.
+  /// agent_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it; a
+  /// filter needs the TypeObjects registered, which only flock-dds-ping does (flock::idl_typeobject).
   std::optional<std::string> content_filter;
   /// Reader only: VOLATILE durability, so the reader gets no history written before it matched
   /// (a restarted actuator bridge must not replay an old TAKEOFF).

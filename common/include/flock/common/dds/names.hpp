@@ -1,0 +1,30 @@
+#pragma once
+// The DDS names of the swarm's topics and types, plain or as ROS 2 maps them (docs/interop.md).
+//   plain:  topic "state", type "flock::msg::UavState", the swarm name is the DDS partition;
+//   ROS 2:  topic "rt/<swarm>/state", type "flock_msgs::msg::dds_::UavState_", no partition: the
+//           swarm name is the ROS 2 namespace (ROS 2 does not use partitions), so
+//           `ros2 topic echo /flock/state` reads swarm "flock".
+// Pure string functions: no DDS.
+
+#include <expected>
+#include <string>
+#include <string_view>
+
+namespace flock::dds {
+
+struct Naming {
+  bool ros2 = false;
+  std::string swarm = "flock";
+};
+
+/// The DDS topic name of the swarm topic `topic` ("state", "pose", ...).
+std::string dds_topic_name(std::string_view topic, const Naming& naming);
+/// The DDS type name for the IDL type `idl_type` ("flock::msg::UavState").
+std::string dds_type_name(std::string_view idl_type, const Naming& naming);
+/// The partition the swarm's endpoints use: the swarm name, or none ("") with ROS 2 names.
+std::string dds_partition(const Naming& naming);
+/// Not empty; with ROS 2 names also a ROS 2 name token: letters, digits and '_', not starting
+/// with a digit, no "__" (ROS 2's topic name rules). The error names the bad value.
+std::expected<void, std::string> check_swarm_name(const Naming& naming);
+
+}  // namespace flock::dds
