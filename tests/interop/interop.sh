@@ -95,7 +95,7 @@ PIDS+=($!)
 echo "interop: $NAMES names, $PROFILE profile, domain $DOMAIN, swarm $SWARM, $VEHICLES vehicles"
 set +e
 "${RUN[@]}" env CYCLONEDDS_URI="file://$WORK/cyclone.xml" "$PEER" --domain "$DOMAIN" --swarm "$SWARM" \
-  --vehicles $VEHICLES --hold-id $HOLD_ID --timeout-s 45 > "$WORK/peer.out" 2>&1
+  --vehicles $VEHICLES --hold-id $HOLD_ID --timeout-s 30 > "$WORK/peer.out" 2>&1
 peer_rc=$?
 set -e
 cat "$WORK/peer.out"

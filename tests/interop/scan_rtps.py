@@ -11,9 +11,9 @@
 
   scan_rtps.py --domain D --out FILE.json [--interface lo]   # until SIGTERM/SIGINT, then writes FILE
   scan_rtps.py --check FILE.json --expect NAME[,NAME...] [--topic-prefix P] [--type-prefix P]
-      fails unless every expected participant was seen with at least one endpoint announcement,
-      none of them (vendor eProsima 01.0f) carries type information, and every topic/type name
-      announced by them starts with the prefixes given
+      fails unless every expected participant (the swarm's nodes) was seen with at least one
+      endpoint announcement, none of their announcements carries type information, and every
+      topic/type name they announce starts with the prefixes given
   scan_rtps.py --self-test     # the parser against hand-built packets
 """
 import argparse
@@ -238,7 +238,13 @@ def check(path, expect, topic_prefix, type_prefix):
             continue
         if not any(p["announcements"] for _, p in by_name[name]):
             bad.append(f"participant '{name}': no endpoint announcement captured")
-    eprosima = [(pre, p) for pre, p in parts.items() if p["vendor"] == VENDOR_EPROSIMA]
+    # The swarm's nodes are the expected names; another Fast DDS participant on the domain (another
+    # test's, another swarm's) is listed but not judged.
+    eprosima = [(pre, p) for pre, p in parts.items() if p["vendor"] == VENDOR_EPROSIMA and p["name"] in expect]
+    others = sorted(f"{p['name']} ({pre})" for pre, p in parts.items()
+                    if p["vendor"] == VENDOR_EPROSIMA and p["name"] not in expect)
+    if others:
+        print(f"note: other Fast DDS participants on the domain, not judged: {others}")
     for pre, p in eprosima:
         who = f"'{p['name']}' ({pre})"
         if p["with_type_info"]:
@@ -256,7 +262,7 @@ def check(path, expect, topic_prefix, type_prefix):
     if not bad:
         topics = sorted({t for _, p in eprosima for t in p["topics"]})
         types = sorted({t for _, p in eprosima for t in p["types"]})
-        print(f"ok:   {len(eprosima)} Fast DDS participants, {announcements} endpoint announcements captured "
+        print(f"ok:   {len(eprosima)} Fast DDS participants of the swarm, {announcements} endpoint announcements captured "
               f"({r['datagrams']} RTPS datagrams), none with type information; topics {topics}; types {types}")
     return 0 if not bad else 1
 
@@ -337,6 +343,21 @@ def self_test():
     udp = struct.pack(">HHHH", 40000, 7400 + 250 * 141 + 11, 8 + 4, 0) + b"RTPS"
     expect(ipv4_udp(ip + udp, 7400 + 250 * 141, 7650 + 250 * 141) == b"RTPS", "port in the domain kept")
     expect(ipv4_udp(ip + udp, 7400, 7650) is None, "port of another domain dropped")
+    # check(): the expected node with type information fails; unnamed or other participants are
+    # not judged; a missing expected node fails.
+    import tempfile
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump({"datagrams": s.datagrams, "participants": s.participants}, f)
+    try:
+        expect(check(f.name, ["flock-agent-2"], "", "") == 1, "check fails on the node's TYPE_INFORMATION")
+        pa["with_type_info"] = 0
+        with open(f.name, "w") as g:
+            json.dump({"datagrams": s.datagrams, "participants": s.participants}, g)
+        expect(check(f.name, ["flock-agent-2"], "", "") == 0, "check passes without it (b is not judged)")
+        expect(check(f.name, ["flock-agent-2", "flock-sim"], "", "") == 1, "check fails on a node not seen")
+        expect(check(f.name, ["flock-agent-2"], "rt/", "") == 1, "check fails on a topic without the prefix")
+    finally:
+        os.unlink(f.name)
     print(f"{len(failures)} failed")
     return 1 if failures else 0
 
