@@ -5,7 +5,9 @@ D=(--domain $((107 + DOMAIN_SHIFT)) --swarm it-dup)
 "$BIN/flock-sim" --vehicles 3 "${D[@]}" > "$WORK/sim.log" 2>&1 & PIDS+=($!)
 "$BIN/flock-agent" --id 2 "${D[@]}" > "$WORK/first.log" 2>&1 & PIDS+=($!)
 FIRST=$!
-sleep 3
+# Wait until the first agent publishes vehicle 2's state (it does once it has its pose).
+"$BIN/flock-ctl" echo state --count 1 --duration 20 "${D[@]}" > "$WORK/first-state.txt" 2>&1 || true
+grep -q "state id 2 " "$WORK/first-state.txt" || fail "the first agent published no state in 20 s"
 set +e
 timeout 20 "$BIN/flock-agent" --id 2 "${D[@]}" > "$WORK/second.log" 2>&1
 RC=$?

@@ -81,7 +81,7 @@ start_lab() {
     --lab-natnet-ip 127.0.0.1 --lab-command-port "$NATNET_PORT" --lab-data-port $((NATNET_PORT + 1)) \
     --lab-tello-port "$TELLO_PORT" --lab-state-port "$STATE_PORT" --lab-yaw-step-deg 72 \
     --status-file "$RUN/status/sim.json" "$@"
-  sleep 0.5
+  wait_for "sim.get('vehicles') == $VEHICLES" 15 "the lab is up"
   # shellcheck disable=SC2046
   start mocap-bridge flock-mocap-bridge "${COMMON[@]}" $(mocap_args)
   start_tello_bridge
@@ -103,6 +103,10 @@ def load(p):
 def st(name): return load(os.path.join(run, "status", name + ".json"))
 def events(name): return [e["text"] for e in st(name).get("events", [])]
 def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
+def logs(prefix):
+    # Every log whose name starts with prefix (a restarted process writes one per start), joined.
+    d = os.path.join(run, "logs")
+    return "".join(open(os.path.join(d, f)).read() for f in sorted(os.listdir(d)) if f.startswith(prefix))
 sim = st("sim")
 s = load(os.path.join(run, "summary.json"))
 def sim_pairs(airborne_z_m=0.15):
@@ -161,8 +165,7 @@ ctl() { "$BIN/flock-ctl" "$@" "${COMMON[@]}" > /dev/null; }
 # takeoff: TAKEOFF to every drone through flock-tello-bridge; waits until the sim sees them fly.
 MISSION_READERS=$((VEHICLES + 1))
 takeoff() {
-  wait_for "sim.get('vehicles') == $VEHICLES" 15 "the lab is up"
-  sleep 2  # the bridges' and agents' DDS discovery, the Tello handshakes
+  wait_for "logs('tello-bridge').count('handshake_ok') >= $VEHICLES" 15 "every Tello answered flock-tello-bridge's 'command'"
   # flock-tello-bridge's mission reader is volatile (a restarted bridge must not replay an old
   # TAKEOFF), so the TAKEOFF goes out only once every mission reader has matched: the leader and
   # agents (one per vehicle) and the bridge.
