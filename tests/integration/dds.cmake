@@ -29,14 +29,11 @@ foreach(entry ${FLOCK_DDS_IT_TESTS})
   set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
 endforeach()
 
-# The loss cases apart. 30 %: every vehicle holds, then lands, nobody collides. 10 %: the issue's
-# "nothing unsafe at 10 %" does NOT hold reliably yet: a quiet fresh-clone run measured d_min
-# 0.226 m and 9 unsafe steps (leader and a flocking follower during formation, t = 14 s; the leader
-# yields only to passive airframes), other runs 0.273-0.275 m. Disabled until that is fixed, so CI
-# does not gate on a known intermittent failure. Run it by hand:
-# `LOSS_CASES=10 bash tests/integration/dds/sample_loss.sh build/bin WORK_DIR`.
+# The loss cases apart. 30 %: every vehicle holds, then lands, nobody collides. 10 %: the flock
+# forms and nothing is unsafe. (Before the leader yielded to moving vehicles, a fresh-clone run
+# measured d_min 0.226 m, leader against a flocking follower; since, 0.296-0.311 m in three runs.)
 set_tests_properties(dds_sample_loss PROPERTIES ENVIRONMENT "LOSS_CASES=30")
 add_test(NAME dds_sample_loss_10
   COMMAND bash ${FLOCK_DDS_IT_DIR}/sample_loss.sh $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/dds_sample_loss_10)
 set_tests_properties(dds_sample_loss_10 PROPERTIES LABELS "integration;dds" RUN_SERIAL TRUE TIMEOUT 120
-  ENVIRONMENT "LOSS_CASES=10" DISABLED TRUE)
+  ENVIRONMENT "LOSS_CASES=10")
