@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   auto dds = flock::dds::apply_common_options(common, "flock-leader");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
   auto log = flock::dds::make_logger("leader." + std::to_string(options.id));
-  auto preset = flock::config::load_preset(common.preset);
+  auto preset = flock::config::load_preset(common.preset, common.scenario);
   if (!preset) return log->error("{}", preset.error().message), 2;
   auto node = flock::agent::AgentNode::create(*dds, *preset, options);
   if (!node) {

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   }
   auto dds = flock::dds::apply_common_options(common, "flock-sim");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
-  auto preset = flock::config::load_preset(common.preset);
+  auto preset = flock::config::load_preset(common.preset, common.scenario);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
   if (lab.enabled) {
     auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,

@@ -20,6 +20,9 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                "(every process of a swarm must agree; docs/interop.md)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, off")->capture_default_str();
   app.add_option("--preset", o.preset, "Preset name or .conf path (config/presets)")->capture_default_str();
+  app.add_option("--scenario", o.scenario,
+                 "Scenario name or .conf path (config/scenarios) on top of the preset, as flock-experiment's "
+                 "--scenario (default: the preset's own scenario and path)");
   app.add_option("--dds-drop-data-percent", o.drop_data_percent,
                  "Fault injection: drop this % of the DDS data messages sent (needs a UDP-only profile)")
       ->check(CLI::Range(0, 100));

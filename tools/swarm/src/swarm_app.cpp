@@ -23,6 +23,10 @@ std::string vehicle_name(int id) { return id == 1 ? "leader" : "agent-" + std::t
 std::vector<std::string> common_args(const dds::CommonOptions& c) {
   std::vector<std::string> a{"--domain", std::to_string(c.domain_id), "--swarm", c.swarm, "--dds-profile",
                              c.profile, "--log-level", c.log_level, "--preset", c.preset};
+  if (!c.scenario.empty()) {
+    a.push_back("--scenario");
+    a.push_back(c.scenario);
+  }
   if (!c.profiles_file.empty()) {
     a.push_back("--dds-profiles-file");
     a.push_back(c.profiles_file);
@@ -105,7 +109,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   dds_opts->drop_data_percent = 0;  // injected faults are for the vehicles; the monitor measures them
   dds_opts->state_delay_s = 0.0;
   auto log = dds::make_logger("swarm");
-  auto preset = config::load_preset(o.common.preset);
+  auto preset = config::load_preset(o.common.preset, o.common.scenario);
   if (!preset) return log->error("{}", preset.error().message), 2;
   std::vector<Fault> faults;
   for (const auto& t : o.faults) {

@@ -19,6 +19,7 @@ struct CommonOptions {
   std::string profiles_file;
   std::string log_level = "info";
   std::string preset = "paper-tuned";
+  std::string scenario;        ///< config/scenarios NAME or .conf on top of the preset; empty: the preset's own
   bool ros2_names = false;     ///< ROS 2 topic and type names (names.hpp); `ros2-names = true` in a --config file
   int drop_data_percent = 0;   ///< fault injection (tests): see ParticipantOptions
   double state_delay_s = 0.0;  ///< fault injection (tests): see ParticipantOptions
