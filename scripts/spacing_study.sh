@@ -3,7 +3,7 @@
 # Runs the MRF controller on the paper's flight scenario (5 vehicles, Tello response model) over
 # the same seeds for one-value changes of the experiment preset, and prints a Markdown
 # table: seeds formed, the distance error (mean and worst seed), d_avg, d_min, unsafe steps and
-# order. README "How the experiment preset keeps d_t" quotes its output.
+# order. docs/experiment-preset.md, "How the experiment preset keeps d_t", quotes its output.
 #
 #   bash scripts/spacing_study.sh [--seeds N] [--out DIR] [--bin DIR]
 # Needs a built tree (scripts/build.sh); takes about a minute on 2 cores.

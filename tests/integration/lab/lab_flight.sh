@@ -31,7 +31,7 @@ check "s['preset'] == 'experiment' and s['vehicles'] == $VEHICLES" "experiment p
 check "abs(s['desired_distance_m'] - $D_T) < 5e-4" "d_t = $D_T m"
 
 # Printed before the thresholds, so a failing run shows its numbers. In-process the preset
-# measures 1.3 cm (worst 1.4) over 20 seeds; README "How the experiment preset keeps d_t"
+# measures 1.3 cm (worst 1.4) over 20 seeds; docs/experiment-preset.md, "How the experiment preset keeps d_t",
 # explains the preset changes that bring it there.
 py "'MEASURED (lab flight, pose noise $LAB_POSE_NOISE_M m): formation %.1f s, order %.3f (min %.3f), d_min %.3f m, d_avg %.3f m, |d_avg - d_t| %.1f cm (target <= 5 cm: %s), unsafe %d, pose->command latency p50/p99 %.0f/%.0f us, deadline misses %d, rejected %d' % (s['formation_time_s'] if s['formation_time_s'] is not None else -1, s['order_mean'], s['order_min'], s['d_min_m'], s['d_avg_mean_m'], 100 * s['distance_error_m'], 'met' if s['distance_error_m'] <= 0.05 else 'MISSED', s['unsafe_steps'], s['latency_us_p50'], s['latency_us_p99'], s['deadline_misses'], s['samples_rejected'])"
 

@@ -254,8 +254,8 @@ TEST(MrfController, AStepAfterALargerCliqueEqualsAFreshControllersStep) {
   EXPECT_EQ(a.velocity_cmd_mps, b.velocity_cmd_mps);
 }
 
-// The dead band of the paper's costs (README "Why the experiment's spacing error stays above
-// 5 cm"). Ψ_acc and Ψ_vel grow like cones at u = 0: the smallest input Δu costs
+// The dead band of the paper's costs (docs/experiment-preset.md, "How the experiment preset keeps
+// d_t", item 2). Ψ_acc and Ψ_vel grow like cones at u = 0: the smallest input Δu costs
 // (e^(Δu/k_c) − 1) + (e^(Δu·t_p/k_v) − 1) beside a hovering leader (v = v_l = 0, u_last = 0),
 // while it moves the prediction only s = Δu·t_p²/2. A lone follower therefore moves only where
 // |dΨ_a/dd| exceeds about that cost / s. Experiment table (k_a 1.5, k_r 0.27, k_c 7, k_v 1):
