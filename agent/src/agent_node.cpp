@@ -38,10 +38,10 @@ std::expected<std::unique_ptr<AgentNode>, dds::DdsError> AgentNode::create(const
                                                                            const config::Preset& preset,
                                                                            const AgentOptions& options) {
   if (options.id < 1 || options.id > 254) {
-    return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, "--id must be within 1..254"});
+    return std::unexpected(dds::DdsError{dds::DdsErrc::kBadOption, "--id " + std::to_string(options.id) + " is outside 1..254"});
   }
   auto guidance = options.leader ? config::make_leader_guidance(preset) : config::make_follower_guidance(preset, options.controller);
-  if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kReader, guidance.error()});
+  if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kBadOption, guidance.error()});
   std::unique_ptr<AgentNode> self(new AgentNode(preset, options, std::move(*guidance)));
   if (auto c = self->connect(dds); !c) return std::unexpected(c.error());
   if (auto d = self->check_duplicate_id(); !d) return std::unexpected(d.error());

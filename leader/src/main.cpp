@@ -3,6 +3,7 @@
 // except that it has no leader to lose (see agent/agent_node.hpp).
 #include "flock/agent/agent_node.hpp"
 #include "flock/common/dds/cli.hpp"
+#include "flock/common/exit_code.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -18,19 +19,19 @@ int main(int argc, char** argv) {
   app.add_option("--id-check-s", options.id_check_s, "Listen this long for a duplicate id before starting")
       ->capture_default_str()->check(flock::dds::finite_in(0.0, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
 
   auto dds = flock::dds::apply_common_options(common, "flock-leader");
-  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto log = flock::dds::make_logger("leader." + std::to_string(options.id));
   auto preset = flock::config::load_preset(common.preset, common.scenario);
-  if (!preset) return log->error("{}", preset.error().message), 2;
+  if (!preset) return log->error("{}", preset.error().message), flock::to_int(flock::ExitCode::kBadInput);
   auto node = flock::agent::AgentNode::create(*dds, *preset, options);
   if (!node) {
     log->error("cannot start: {}", node.error().message);
-    return node.error().code == flock::dds::DdsErrc::kDuplicateId ? 3 : 1;
+    return flock::dds::exit_code(node.error().code);
   }
   return (*node)->run(stop);
 }

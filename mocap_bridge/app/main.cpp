@@ -2,6 +2,7 @@
 #include "mocap_bridge_node.hpp"
 
 #include "flock/common/dds/cli.hpp"
+#include "flock/common/exit_code.hpp"
 #include "flock/common/dds/logging.hpp"
 
 #include <CLI/CLI.hpp>
@@ -48,26 +49,26 @@ int main(int argc, char** argv) {
   app.add_option("--track-reinit-s", t.estimator.reinit_after_s,
                  "A body without an accepted pose this long starts a new track")
       ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& b : bodies) {
     auto mapping = flock::natnet::parse_body_mapping(b);
-    if (!mapping) return std::fprintf(stderr, "%s\n", mapping.error().c_str()), 2;
-    if (auto added = options.bodies.add(*mapping); !added) return std::fprintf(stderr, "%s\n", added.error().c_str()), 2;
+    if (!mapping) return std::fprintf(stderr, "%s\n", mapping.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
+    if (auto added = options.bodies.add(*mapping); !added) return std::fprintf(stderr, "%s\n", added.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   }
   auto axis = flock::natnet::parse_up_axis(up_axis);
-  if (!axis) return std::fprintf(stderr, "%s\n", axis.error().c_str()), 2;
+  if (!axis) return std::fprintf(stderr, "%s\n", axis.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   options.up_axis = *axis;
   if (!version.empty()) {
     auto v = flock::natnet::parse_version(version);
-    if (!v) return std::fprintf(stderr, "%s\n", v.error().c_str()), 2;
+    if (!v) return std::fprintf(stderr, "%s\n", v.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     n.version_override = *v;
   }
   auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge");
-  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto node = flock::mocap::MocapBridgeNode::create(*dds, std::move(options));
-  if (!node) return flock::dds::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), 1;
+  if (!node) return flock::dds::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

@@ -4,6 +4,7 @@
 #include "sim_node.hpp"
 
 #include "flock/common/dds/cli.hpp"
+#include "flock/common/exit_code.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -24,26 +25,26 @@ int main(int argc, char** argv) {
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   flock::simnode::LabOptions lab;
   flock::simnode::add_lab_options(app, lab);
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& d : drops) {
     auto drop = flock::simnode::parse_drop_pose(d);
-    if (!drop) return std::fprintf(stderr, "%s\n", drop.error().c_str()), 2;
+    if (!drop) return std::fprintf(stderr, "%s\n", drop.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     options.drop_pose_after_start_s[drop->first] = drop->second;
   }
   auto dds = flock::dds::apply_common_options(common, "flock-sim");
-  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto preset = flock::config::load_preset(common.preset, common.scenario);
-  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);
   if (lab.enabled) {
     auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,
                                                     options.status_file, lab);
-    if (!lab_node) return flock::dds::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), 1;
+    if (!lab_node) return flock::dds::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), flock::to_int(flock::ExitCode::kFailure);
     return (*lab_node)->run(stop);
   }
   auto node = flock::simnode::SimNode::create(*dds, *preset, options);
-  if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), 1;
+  if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

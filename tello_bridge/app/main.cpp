@@ -2,6 +2,7 @@
 #include "tello_bridge_node.hpp"
 
 #include "flock/common/dds/cli.hpp"
+#include "flock/common/exit_code.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -31,24 +32,24 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(flock::dds::finite_in(0.02, 10.0));
   app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")
       ->capture_default_str()->check(flock::dds::finite_in(0.01, 10.0));
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
 
   for (const auto& text : drones) {
     auto drone = flock::tello::parse_drone_mapping(text);
-    if (!drone) return std::fprintf(stderr, "%s\n", drone.error().c_str()), 2;
+    if (!drone) return std::fprintf(stderr, "%s\n", drone.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     d.drones.push_back(*drone);
   }
   auto dds = flock::dds::apply_common_options(common, "flock-tello-bridge");
-  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), 2;
+  if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto preset = flock::config::load_preset(common.preset, common.scenario);
-  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), 2;
+  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);
   if (app.count("--hover-after-s") == 0) link.hover_after_s = preset->failsafe.command_timeout_s;
   if (!(link.land_after_s > link.hover_after_s))
     return std::fprintf(stderr, "--land-after-s %g must be greater than --hover-after-s %g\n", link.land_after_s,
-                        link.hover_after_s), 2;
+                        link.hover_after_s), flock::to_int(flock::ExitCode::kBadInput);
   auto node = flock::tellonode::TelloBridgeNode::create(*dds, *preset, std::move(options));
-  if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), 1;
+  if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

@@ -1,5 +1,7 @@
 #include "flock/common/dds/cli.hpp"
 
+#include "flock/common/exit_code.hpp"
+
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/number_parse.hpp"
 
@@ -28,6 +30,22 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
       ->check(CLI::Range(0, 100));
   app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
       ->check(finite_in(0.0, 1.0));
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return to_int(ExitCode::kBadInput);
+  }
+  return std::nullopt;
 }
 
 CLI::Validator finite_in(double min, double max) {

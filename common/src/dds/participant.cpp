@@ -1,6 +1,7 @@
 #include "flock/common/dds/participant.hpp"
 
 #include "flock/common/data_dir.hpp"
+#include "flock/common/exit_code.hpp"
 
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/names.hpp"
@@ -66,6 +67,16 @@ void detail::report_incompatible_qos(const std::string& topic, const char* side,
       "every node of a swarm must use the same preset and DDS profiles",
       topic, side, policy_name(status.last_policy_id), static_cast<unsigned>(status.last_policy_id),
       status.total_count);
+}
+
+int exit_code(DdsErrc code) {
+  switch (code) {
+    case DdsErrc::kBadOption:
+    case DdsErrc::kProfileFile:
+    case DdsErrc::kProfile: return to_int(ExitCode::kBadInput);
+    case DdsErrc::kDuplicateId: return to_int(ExitCode::kDuplicateId);
+    default: return to_int(ExitCode::kFailure);
+  }
 }
 
 std::string default_profiles_file() { return common::data_path("dds/flock_profiles.xml", "FLOCK_DDS_PROFILES"); }

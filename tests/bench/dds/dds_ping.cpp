@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz)->capture_default_str();
   app.add_option("--duration", duration_s)->capture_default_str();
   app.add_option("--id", id, "Key used for the ping samples")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
   registerflock_msgsTypes();  // before any participant: the SQL filter looks the types up

@@ -2,6 +2,7 @@
 # Bad numbers on the command line of the DDS processes must stop them before they start, with a
 # message naming the value: trailing garbage, nan/inf, vehicle ids above 254 (DDS ids are
 # 1..254) and out-of-range bridge timing. Each process gets 15 s; one that starts flying fails.
+# Bad input exits 2 (common/exit_code.hpp), whether CLI11 or the process itself refuses it.
 # usage: cli_number_errors.sh BIN_DIR
 set -u
 bin=$1
@@ -14,7 +15,7 @@ expect() {  # expect NAME PATTERN BINARY ARGS...
   shift 3
   timeout 15 "$bin/$exe" "$@" >"$tmp/out" 2>"$tmp/err"
   local rc=$?
-  if [ "$rc" -eq 0 ] || [ "$rc" -eq 124 ] || ! grep -qF -- "$pattern" "$tmp/err" "$tmp/out"; then
+  if [ "$rc" -ne 2 ] || ! grep -qF -- "$pattern" "$tmp/err" "$tmp/out"; then
     echo "FAIL $name: exit $rc, output: $(head -c 300 "$tmp/err") $(head -c 300 "$tmp/out")"
     fails=$((fails + 1))
   else

@@ -358,7 +358,7 @@ int run_ctl(int argc, char** argv) {
   inject_cmd->add_option("--id", inj_id, "Vehicle id the samples claim")->capture_default_str();
   inject_cmd->add_option("--count", inj_count)->capture_default_str();
   inject_cmd->add_option("--rate-hz", inj_rate)->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
 
   if (*jog) return send_mission(c, dds::Mission::kJog, margs, core::Vec3(vx, vy, vz), jog_s);
   for (const auto& [name, kind] : missions) {

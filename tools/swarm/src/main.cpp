@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
-  CLI11_PARSE(app, argc, argv);
+  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
   flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::dds::install_stop_handlers(stop);  // before any thread
   o.plot = !no_plot;

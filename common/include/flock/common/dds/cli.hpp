@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <expected>
+#include <optional>
 #include <string>
 
 namespace flock::dds {
@@ -26,6 +27,11 @@ struct CommonOptions {
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
+
+/// Parses the command line. --help (and --help-all) prints and gives 0; a bad flag prints CLI11's
+/// message naming it and gives 2 (ExitCode::kBadInput, common/exit_code.hpp), not CLI11's own
+/// codes. nullopt: parsed, go on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 /// A CLI11 check for a real-valued flag: its text must be a finite number in [min, max]
 /// (flock::parse::double_in; CLI11's own Range lets "nan" through).

@@ -6,6 +6,7 @@
 namespace flock::dds {
 
 enum class DdsErrc {
+  kBadOption,     ///< a flag or preset value the node cannot run with (the message names it)
   kProfileFile,   ///< the XML profiles file could not be loaded
   kProfile,       ///< a named profile is missing from the loaded files
   kParticipant,
@@ -22,5 +23,8 @@ struct DdsError {
   DdsErrc code;
   std::string message;
 };
+
+/// The process exit code for a start-up failure of this kind (common/exit_code.hpp).
+int exit_code(DdsErrc code);
 
 }  // namespace flock::dds
