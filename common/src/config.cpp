@@ -47,45 +47,63 @@ std::expected<int, std::string> to_int(const std::string& v) {
   return static_cast<int>(*i);
 }
 
-using Setter = std::function<std::expected<void, std::string>(const std::string&)>;
+/// One preset key: how to set its field from text, and how to print the field back.
+struct Binding {
+  std::function<std::expected<void, std::string>(const std::string&)> set;
+  std::function<std::string()> get;
+};
 
-Setter real(double& field) {
-  return [&field](const std::string& v) -> std::expected<void, std::string> {
-    auto d = to_double(v);
-    if (!d) return std::unexpected(d.error());
-    field = *d;
-    return {};
-  };
+std::string shortest(double v) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
 }
-Setter degrees(double& field_rad) {
-  return [&field_rad](const std::string& v) -> std::expected<void, std::string> {
-    auto d = to_double(v);
-    if (!d) return std::unexpected(d.error());
-    field_rad = *d * std::numbers::pi / 180.0;
-    return {};
-  };
+
+Binding real(double& field) {
+  return {[&field](const std::string& v) -> std::expected<void, std::string> {
+            auto d = to_double(v);
+            if (!d) return std::unexpected(d.error());
+            field = *d;
+            return {};
+          },
+          [&field] { return shortest(field); }};
 }
-Setter integer(int& field) {
-  return [&field](const std::string& v) -> std::expected<void, std::string> {
-    auto d = to_int(v);
-    if (!d) return std::unexpected(d.error());
-    field = *d;
-    return {};
-  };
+Binding degrees(double& field_rad) {
+  return {[&field_rad](const std::string& v) -> std::expected<void, std::string> {
+            auto d = to_double(v);
+            if (!d) return std::unexpected(d.error());
+            field_rad = *d * std::numbers::pi / 180.0;
+            return {};
+          },
+          [&field_rad] { return shortest(field_rad * 180.0 / std::numbers::pi); }};
 }
-Setter choice(bool& field, std::string_view when_false, std::string_view when_true) {
-  return [&field, when_false, when_true](const std::string& v) -> std::expected<void, std::string> {
-    if (v == when_false) field = false;
-    else if (v == when_true) field = true;
-    else return std::unexpected("'" + v + "' is not " + std::string(when_false) + " or " + std::string(when_true));
-    return {};
-  };
+Binding integer(int& field) {
+  return {[&field](const std::string& v) -> std::expected<void, std::string> {
+            auto d = to_int(v);
+            if (!d) return std::unexpected(d.error());
+            field = *d;
+            return {};
+          },
+          [&field] { return std::to_string(field); }};
 }
-Setter text(std::string& field) {
-  return [&field](const std::string& v) -> std::expected<void, std::string> {
-    field = v;
-    return {};
-  };
+Binding choice(bool& field, std::string_view when_false, std::string_view when_true) {
+  return {[&field, when_false, when_true](const std::string& v) -> std::expected<void, std::string> {
+            if (v == when_false) field = false;
+            else if (v == when_true) field = true;
+            else return std::unexpected("'" + v + "' is not " + std::string(when_false) + " or " + std::string(when_true));
+            return {};
+          },
+          [&field, when_false, when_true] { return std::string(field ? when_true : when_false); }};
+}
+Binding text(std::string& field) {
+  return {[&field](const std::string& v) -> std::expected<void, std::string> {
+            field = v;
+            return {};
+          },
+          [&field] { return field; }};
 }
 
 std::expected<std::string, std::string> slurp(const std::string& path) {
@@ -147,11 +165,8 @@ std::string preset_dir() {
   return common::data_path("presets", "FLOCK_PRESET_DIR");
 }
 
-std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
-                                                     std::string_view origin) {
-  Preset p;
-  p.name = std::move(name);
-  std::string waypoints_file;
+/// Every key a preset may set, bound to its field in `p` (path.waypoints_file to `waypoints_file`).
+std::map<std::string, Binding, std::less<>> bindings(Preset& p, std::string& waypoints_file) {
   auto& m = p.mrf;
   auto& v = p.vasarhelyi;
   auto& os = p.olfati;
@@ -159,7 +174,7 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
   auto& sc = p.scenario;
   auto& pa = sc.path;
   auto& fs = p.failsafe;
-  const std::map<std::string, Setter, std::less<>> keys = {
+  return {
       {"preset.controller", text(p.controller)},
       {"mrf.dimension", integer(m.dimension)},
       {"mrf.k_neighbours", integer(m.k_neighbours)},
@@ -242,10 +257,25 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
       {"failsafe.link_resume_loss_fraction", real(fs.link_resume_loss_fraction)},
       {"failsafe.link_land_after_s", real(fs.link_land_after_s)},
   };
+}
+
+std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, std::string name,
+                                                     std::string_view origin) {
+  Preset p;
+  p.name = std::move(name);
+  std::string waypoints_file;
+  auto& m = p.mrf;
+  auto& v = p.vasarhelyi;
+  auto& os = p.olfati;
+  auto& veh = p.vehicle;
+  auto& sc = p.scenario;
+  auto& pa = sc.path;
+  auto& fs = p.failsafe;
+  const auto keys = bindings(p, waypoints_file);
   for (const auto& [key, entry] : table) {
     auto it = keys.find(key);
     if (it == keys.end()) return fail(origin, entry.line, "unknown key '" + key + "'");
-    if (auto ok = it->second(entry.value); !ok)
+    if (auto ok = it->second.set(entry.value); !ok)
       return fail(origin, entry.line, "bad value for '" + key + "': " + ok.error());
   }
   auto line_of = [&](const std::string& key) {
@@ -297,6 +327,19 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
   }
   if (auto path = core::make_path(pa); !path) return fail(origin, line_of("path.kind"), "path: " + path.error());
   return p;
+}
+
+std::expected<std::string, ConfigError> preset_value(const Preset& preset, std::string_view key) {
+  Preset copy = preset;
+  std::string waypoints_file;
+  const auto keys = bindings(copy, waypoints_file);
+  const auto it = keys.find(key);
+  if (it == keys.end()) {
+    std::string known;
+    for (const auto& [k, b] : keys) known += (known.empty() ? "" : ", ") + k;
+    return std::unexpected(ConfigError{"unknown key '" + std::string(key) + "' (known: " + known + ")"});
+  }
+  return it->second.get();
 }
 
 std::string scenario_dir() {

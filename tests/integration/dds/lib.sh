@@ -36,8 +36,8 @@ json() { python3 -c 'import json,sys; v=json.load(open(sys.argv[1])).get(sys.arg
 # check PYTHON_EXPR MESSAGE: evaluates with `s` = summary.json, `sup` = supervisor.json,
 # `st(name)` = status/NAME.json, `fs` = failsafe params of the preset.
 check() {
-  python3 - "$WORK/run" "$SRC" "$1" "$2" <<'PY'
-import json, os, sys, configparser
+  FLOCK_BIN="$BIN" python3 - "$WORK/run" "$SRC" "$1" "$2" <<'PY'
+import json, os, sys
 run, src, expr, msg = sys.argv[1:5]
 def load(p):
     with open(p) as f: return json.load(f)
@@ -46,13 +46,13 @@ sup = load(os.path.join(run, "supervisor.json")) if os.path.exists(os.path.join(
 def st(name): return load(os.path.join(run, "status", name + ".json"))
 def events(name): return [e["text"] for e in st(name)["events"]]
 def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
-# Failsafe times: architecture defaults (config.hpp FailsafeParams) unless the preset sets them.
-fs = {"pose_timeout_s": 0.1, "land_after_s": 0.5, "leader_timeout_s": 0.3, "neighbour_timeout_s": 0.15}
-cp = configparser.ConfigParser(inline_comment_prefixes="#")
-cp.read(os.path.join(src, "config", "presets", os.environ.get("PRESET", "paper-tuned") + ".conf"))
-if cp.has_section("failsafe"):
-    for k in fs:
-        if cp.has_option("failsafe", k): fs[k] = float(cp.get("failsafe", k))
+# Failsafe times as the processes resolve them (the preset over the defaults): flock-ctl config.
+import subprocess
+_keys = ["pose_timeout_s", "land_after_s", "leader_timeout_s", "neighbour_timeout_s"]
+_out = subprocess.run([os.path.join(os.environ["FLOCK_BIN"], "flock-ctl"), "config", "--preset",
+                       os.environ.get("PRESET", "paper-tuned")] + [a for k in _keys for a in ("--get", "failsafe." + k)],
+                      check=True, capture_output=True, text=True).stdout.split()
+fs = {k: float(v) for k, v in zip(_keys, _out)}
 def rows():
     import csv
     with open(os.path.join(run, "timeseries.csv")) as f: return list(csv.DictReader(f))

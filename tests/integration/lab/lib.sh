@@ -174,18 +174,8 @@ takeoff() {
   wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off"
 }
 
-# Failsafe times: architecture defaults (config.hpp FailsafeParams) unless the preset sets them.
-failsafe() {
-  python3 - "$SRC" "$PRESET" "$1" <<'PY'
-import configparser, os, sys
-src, preset, key = sys.argv[1:4]
-fs = {"pose_timeout_s": 0.1, "land_after_s": 0.5, "leader_timeout_s": 0.3, "neighbour_timeout_s": 0.15}
-cp = configparser.ConfigParser(inline_comment_prefixes="#")
-cp.read(os.path.join(src, "config", "presets", preset + ".conf"))
-if cp.has_section("failsafe") and cp.has_option("failsafe", key): fs[key] = float(cp.get("failsafe", key))
-print(fs[key])
-PY
-}
+# failsafe KEY: a failsafe time as the processes resolve it (the preset over the defaults).
+failsafe() { "$BIN/flock-ctl" config --preset "$PRESET" --get "failsafe.$1"; }
 
 # one_vehicle_fault J FAULT_FLAG BRIDGE_LOG_LINE WHAT DETECT_S: vehicle J's pose goes bad 20 s
 # after every vehicle flies (sim flag FAULT_FLAG J@20 plus any further sim flags); the bridge must

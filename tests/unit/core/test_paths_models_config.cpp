@@ -127,6 +127,22 @@ TEST(VehicleModel, TelloLagsBehindADelay) {
   EXPECT_EQ(sim::make_vehicle_model(p, 1).error().field, "time_constant_s");
 }
 
+TEST(Config, PresetValuePrintsWhatTheFileSetsAndTheDefaultsOtherwise) {
+  // config/presets/experiment.conf sets these; heading_deg and land_after_s it leaves at the
+  // defaults (0 degrees; 0.5 s, as its [failsafe] section also writes it).
+  const auto p = config::load_preset("experiment");
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(config::preset_value(*p, "mrf.attraction_gain").value(), "160");
+  EXPECT_EQ(config::preset_value(*p, "mrf.neighbour_rule").value(), "leader-within-k");
+  EXPECT_EQ(config::preset_value(*p, "vehicle.time_constant_s").value(), "0.35");
+  EXPECT_EQ(config::preset_value(*p, "failsafe.pose_timeout_s").value(), "0.1");
+  EXPECT_EQ(config::preset_value(*p, "failsafe.land_after_s").value(), "0.5");
+  EXPECT_EQ(config::preset_value(*p, "path.heading_deg").value(), "0");
+  const auto bad = config::preset_value(*p, "failsafe.pose_timeout");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_NE(bad.error().message.find("unknown key 'failsafe.pose_timeout'"), std::string::npos);
+}
+
 TEST(Config, ParsesSectionsAndRejectsMalformedText) {
   const auto ok = config::parse_config_text("# c\n[mrf]\nhorizon_s = 0.5 # tuned\n[path]\nkind = \"line\"\n");
   ASSERT_TRUE(ok.has_value());

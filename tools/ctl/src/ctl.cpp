@@ -1,5 +1,8 @@
 #include "ctl.hpp"
 
+#include "flock/common/config.hpp"
+#include "flock/common/exit_code.hpp"
+
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
@@ -358,7 +361,23 @@ int run_ctl(int argc, char** argv) {
   inject_cmd->add_option("--id", inj_id, "Vehicle id the samples claim")->capture_default_str();
   inject_cmd->add_option("--count", inj_count)->capture_default_str();
   inject_cmd->add_option("--rate-hz", inj_rate)->capture_default_str();
+  std::vector<std::string> config_keys;
+  auto* config_cmd = app.add_subcommand(
+      "config", "Print preset values as the processes resolve them (--preset, --scenario; for scripts), no DDS");
+  config_cmd->add_option("--get", config_keys, "section.key, e.g. failsafe.pose_timeout_s (repeatable: one per line)")
+      ->required();
   if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
+
+  if (*config_cmd) {
+    auto preset = config::load_preset(c.common.preset, c.common.scenario);
+    if (!preset) return std::fprintf(stderr, "flock-ctl: %s\n", preset.error().message.c_str()), to_int(ExitCode::kBadInput);
+    for (const auto& key : config_keys) {
+      auto value = config::preset_value(*preset, key);
+      if (!value) return std::fprintf(stderr, "flock-ctl: %s\n", value.error().message.c_str()), to_int(ExitCode::kBadInput);
+      std::printf("%s\n", value->c_str());
+    }
+    return to_int(ExitCode::kOk);
+  }
 
   if (*jog) return send_mission(c, dds::Mission::kJog, margs, core::Vec3(vx, vy, vz), jog_s);
   for (const auto& [name, kind] : missions) {

@@ -91,6 +91,11 @@ std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path);
 std::expected<Preset, ConfigError> load_preset(const std::string& name_or_path, const std::string& scenario,
                                                const ConfigTable& overrides = {});
 
+/// The value of `key` ("section.key", as a preset file spells it) in `preset`, printed as a preset
+/// file would set it (numbers in their shortest exact form). An unknown key is an error listing
+/// the known ones. (path.waypoints_file prints empty: the preset keeps the waypoints, not the file.)
+std::expected<std::string, ConfigError> preset_value(const Preset& preset, std::string_view key);
+
 /// Parses "section.key=value" (a --set flag) into `table`; the error names the bad text.
 std::expected<void, ConfigError> add_override(ConfigTable& table, std::string_view assignment);
 
