@@ -66,7 +66,8 @@ class LeaderGuidance final : public Guidance {
     // No potential steers the leader: it yields to whoever it would run into (a follower ahead
     // that cannot get out of the way in time), relative to that vehicle's motion.
     moving_.clear();
-    for (const auto& o : others) moving_.push_back({o.position_m, o.velocity_mps});
+    for (const auto& o : others)
+      if (o.id != self.id) moving_.push_back({o.position_m, o.velocity_mps});
     const auto c = track_leader_path({target, ref_velocity}, self.position_m, self.velocity_mps,
                                      p_.position_gain_per_s, p_.max_speed_mps, lead_s, passive_positions_m, p_.guard,
                                      moving_);

@@ -61,8 +61,6 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
   common::RunRecorder recorder(info);
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
-  std::vector<core::VehicleState> others;
-  others.reserve(n);
   for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);
 
   for (long k = 0; k < steps; ++k) {
@@ -77,11 +75,9 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
       }
     }
     for (int i = 0; i < n; ++i) {
-      others.clear();
-      for (int j = 0; j < n; ++j)
-        if (j != i) others.push_back(states[j]);
       const auto t0 = std::chrono::steady_clock::now();
-      const core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
+      // Every vehicle's state, its own included (guidance skips its own id).
+      const core::GuidanceOutput out = guidance[i]->step(states[i], states, {}, t, dt);
       if (i > 0 && options.measure_step_time && k % options.record_every == 0) {
         const auto t1 = std::chrono::steady_clock::now();
         recorder.add_step_time_us(std::chrono::duration<double, std::micro>(t1 - t0).count());

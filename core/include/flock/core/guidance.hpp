@@ -35,7 +35,8 @@ struct GuidanceOutput {
 class Guidance {
  public:
   virtual ~Guidance() = default;
-  /// `others`: fresh states of the other vehicles (any order, leader included if known).
+  /// `others`: fresh states of the other vehicles (any order, leader included if known; an entry
+  /// with the vehicle's own id is skipped, so a caller may pass every vehicle).
   /// `passive_positions_m`: airframes that cannot get out of the way (lost, hovering blind, landing,
   /// motors off, waiting). The followers' controllers see them in `others`; the leader, which no
   /// potential steers, limits its closing speed toward them (separation_guard.hpp).
