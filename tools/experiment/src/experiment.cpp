@@ -77,7 +77,7 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     for (int i = 0; i < n; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       // Every vehicle's state, its own included (guidance skips its own id).
-      const core::GuidanceOutput out = guidance[i]->step(states[i], states, {}, t, dt);
+      core::GuidanceOutput out = guidance[i]->step(states[i], states, {}, t, dt);
       if (i > 0 && options.measure_step_time && k % options.record_every == 0) {
         const auto t1 = std::chrono::steady_clock::now();
         recorder.add_step_time_us(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -87,7 +87,7 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
       fv.state = states[i];
       fv.state.last_input_mps2 = out.input_mps2;
       fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
-      fv.neighbour_ids = out.neighbour_ids;
+      fv.neighbour_ids = std::move(out.neighbour_ids);
     }
     if (k % options.record_every == 0) recorder.record(t, frame);
     for (int i = 0; i < n; ++i) {
