@@ -1,3 +1,3 @@
-# flock-leader: the agent node with path guidance (agent/), role LEADER.
+# flock-leader: the vehicle node (agent/) with the leader's path guidance, role LEADER.
 add_executable(flock-leader src/main.cpp)
-target_link_libraries(flock-leader PRIVATE flock::agent_node)
+target_link_libraries(flock-leader PRIVATE flock::vehicle_node)

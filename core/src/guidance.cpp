@@ -14,6 +14,35 @@ class FollowerGuidance final : public Guidance {
   FollowerGuidance(std::unique_ptr<Controller> c, const FollowerGuidanceParams& p)
       : controller_(std::move(c)), params_(p) {}
 
+  Role role() const override { return Role::kFollower; }
+
+  std::optional<GuidanceOutput> hold(const VehicleState& self, std::span<const VehicleState> others,
+                                     const std::optional<VehicleState>& last_known_leader, double now_s,
+                                     double dt_s) override {
+    held_.assign(others.begin(), others.end());
+    bool have = false;
+    for (auto& n : held_) {
+      if (n.role != Role::kLeader) continue;
+      n.velocity_mps.setZero();
+      n.last_input_mps2.setZero();
+      have = true;
+    }
+    if (!have && last_known_leader) {
+      const auto obstacle = std::find_if(held_.begin(), held_.end(),
+                                         [&](const VehicleState& n) { return n.id == last_known_leader->id; });
+      if (obstacle != held_.end()) {
+        obstacle->role = Role::kLeader;  // already in as a stationary obstacle, at its pose
+      } else {
+        VehicleState n = *last_known_leader;
+        n.role = Role::kLeader;
+        n.velocity_mps.setZero();
+        n.last_input_mps2.setZero();
+        held_.push_back(n);
+      }
+    }
+    return step(self, held_, {}, now_s, dt_s);
+  }
+
   GuidanceOutput step(const VehicleState& self, std::span<const VehicleState> others, std::span<const Vec3>,
                       double, double dt_s) override {
     const auto sel = select_neighbours(self, others, params_.k_neighbours, params_.sensing_radius_m,
@@ -35,11 +64,14 @@ class FollowerGuidance final : public Guidance {
  private:
   std::unique_ptr<Controller> controller_;
   FollowerGuidanceParams params_;
+  std::vector<VehicleState> held_;  ///< scratch: the others with the leader made stationary
 };
 
 class LeaderGuidance final : public Guidance {
  public:
   LeaderGuidance(std::unique_ptr<LeaderPath> path, const LeaderGuidanceParams& p) : path_(std::move(path)), p_(p) {}
+
+  Role role() const override { return Role::kLeader; }
 
   void on_resume(const VehicleState& self, double now_s) override {
     last_s_ = now_s;
@@ -88,6 +120,14 @@ class LeaderGuidance final : public Guidance {
 };
 
 }  // namespace
+
+VehicleState predict_neighbour(const VehicleState& neighbour, double lag_s, double dt_s) {
+  const double t = std::max(lag_s, 0.0);
+  VehicleState n = neighbour;
+  n.position_m += n.velocity_mps * t + 0.5 * t * t * n.last_input_mps2;
+  n.velocity_mps += n.last_input_mps2 * std::min(t, dt_s);
+  return n;
+}
 
 std::unique_ptr<Guidance> make_follower_guidance(std::unique_ptr<Controller> controller,
                                                  const FollowerGuidanceParams& params) {

@@ -50,7 +50,7 @@ PARTS = {
                     ["core", "common", "udp", "idl", "dds", "sim_models", "sim_lab", "natnet", "tello"]),
     "mocap_app":   (["mocap_bridge/app"], [], ["flock-mocap-bridge"], ["core", "common", "udp", "idl", "dds", "natnet"]),
     "tello_app":   (["tello_bridge/app"], [], ["flock-tello-bridge"], ["core", "common", "udp", "idl", "dds", "tello"]),
-    "agent":       (["agent"], ["flock/agent/"], ["flock_agent_node", "flock::agent_node", "flock-agent"],
+    "agent":       (["agent"], ["flock/agent/"], ["flock_vehicle_node", "flock::vehicle_node", "flock-agent"],
                     ["core", "common", "idl", "dds"]),
     "leader":      (["leader"], [], ["flock-leader"], ["core", "common", "idl", "dds", "agent"]),
     "tools":       (["tools"], ["flock/experiment/", "flock/swarm/", "flock/ctl/"],

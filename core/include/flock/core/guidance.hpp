@@ -9,6 +9,9 @@
 //    runs on its own clock, which advances only while flying under guidance, and is anchored (in the
 //    horizontal plane) at the position where the leader first starts, so a restarted leader
 //    continues from where it is.
+// A hold that keeps separation (the failsafe's HOLD) is guidance too: a follower flocks around the
+// leader made stationary where it is (v_l = 0); the leader has none (it hovers in place).
+// predict_neighbour brings a neighbour's state to the instant of the vehicle's own pose.
 // Pure computation on core types: no DDS, no clock (now_s is an argument), no logging.
 
 #include "flock/core/controller.hpp"
@@ -18,6 +21,7 @@
 
 #include <expected>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,9 +46,27 @@ class Guidance {
   /// potential steers, limits its closing speed toward them (separation_guard.hpp).
   virtual GuidanceOutput step(const VehicleState& self, std::span<const VehicleState> others,
                               std::span<const Vec3> passive_positions_m, double now_s, double dt_s) = 0;
+  /// HOLD keeping separation. `last_known_leader`: the leader's latest state if it is not in
+  /// `others` (lost: its airframe is still there). A follower flocks around the leader made
+  /// stationary (velocity and input zero); a leader in `others` by id but with role follower (a lost
+  /// leader entered as an obstacle) becomes that stationary leader. nullopt: no guided hold (the
+  /// leader hovers in place).
+  virtual std::optional<GuidanceOutput> hold(const VehicleState& /*self*/, std::span<const VehicleState> /*others*/,
+                                             const std::optional<VehicleState>& /*last_known_leader*/,
+                                             double /*now_s*/, double /*dt_s*/) {
+    return std::nullopt;
+  }
   /// Flying under guidance resumed after a pause (HOLD, start).
   virtual void on_resume(const VehicleState& /*self*/, double /*now_s*/) {}
+  /// The role this guidance flies (a follower or the leader).
+  virtual Role role() const = 0;
 };
+
+/// A neighbour's state `lag_s` after it was taken (its stamp is older than the own pose's by the
+/// phase between the two vehicles' steps): it flies v + u·t after its state (its command is
+/// v* = v + u*·Δt), so p + v·t + u·t²/2 and v + u·min(t, Δt). The same prediction as
+/// candidates.hpp's, over the lag. A negative lag is taken as 0.
+VehicleState predict_neighbour(const VehicleState& neighbour, double lag_s, double dt_s);
 
 struct FollowerGuidanceParams {
   int k_neighbours = 2;

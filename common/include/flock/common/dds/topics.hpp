@@ -53,7 +53,7 @@ struct EndpointOptions {
   /// Reader only: SQL content filter on the topic (e.g. "id = 3"), applied writer-side where the
   /// transport allows. A filter Fast DDS refuses falls back to the plain topic with a warning.
   /// The nodes do not use it: Fast DDS 2.9's writer-side filtering crashed pose writers (see
-  /// agent_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it; a
+  /// vehicle_node.cpp). Only the DDS round-trip benchmark (flock-dds-ping) still measures it; a
   /// filter needs the TypeObjects registered, which only flock-dds-ping does (flock::idl_typeobject).
   std::optional<std::string> content_filter;
   /// Reader only: VOLATILE durability, so the reader gets no history written before it matched

@@ -1,6 +1,8 @@
 #pragma once
-// The DDS node around one vehicle's guidance, shared by flock-agent (a follower: core's
-// controller on k-NN + leader) and flock-leader (its reference path). It keeps the latest own pose
+// The DDS node around one vehicle's guidance (core/guidance.hpp), shared by flock-agent (a
+// follower: core's controller on k-NN + leader) and flock-leader (its reference path). The node owns
+// I/O, timing and the failsafe mode machine; what the vehicle flies, and its role, come from the
+// guidance it is given. It keeps the latest own pose
 // (pose topic; other ids' poses are dropped), the latest state of every other vehicle (state topic) and the
 // mission commands (MissionGate: EMERGENCY_STOP always obeyed; others ordered per writer). It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
 // 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
@@ -39,25 +41,30 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace flock::agent {
 
-struct AgentOptions {
+struct VehicleOptions {
   int id = 2;
-  bool leader = false;       ///< flock-leader: role LEADER, path guidance, no leader to wait for
-  std::string controller;    ///< follower: mrf | vasarhelyi; empty: the preset's
   bool autostart = false;    ///< act as if START had been received
   double id_check_s = 1.0;   ///< listen this long for another writer of our id before starting
   std::string status_file;
 };
 
-class AgentNode {
+/// "agent" for a follower, "leader" for the leader: the node's name in logs and status files.
+constexpr std::string_view node_name(core::Role role) { return role == core::Role::kLeader ? "leader" : "agent"; }
+
+class VehicleNode {
  public:
-  static std::expected<std::unique_ptr<AgentNode>, dds::DdsError> create(const dds::ParticipantOptions& dds,
-                                                                         const config::Preset& preset,
-                                                                         const AgentOptions& options);
-  ~AgentNode();
+  /// A follower or the leader, as `guidance` (config::make_follower_guidance / make_leader_guidance)
+  /// decides: its role() is the vehicle's role.
+  static std::expected<std::unique_ptr<VehicleNode>, dds::DdsError> create(const dds::ParticipantOptions& dds,
+                                                                           const config::Preset& preset,
+                                                                           const VehicleOptions& options,
+                                                                           std::unique_ptr<core::Guidance> guidance);
+  ~VehicleNode();
   /// Runs until `stop`; returns the process exit code.
   int run(dds::StopSignal& stop);
 
@@ -71,7 +78,7 @@ class AgentNode {
     bool on_ground = false;  ///< lost and known to be on the ground: out of the clique
   };
 
-  AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<core::Guidance> guidance);
+  VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
   /// Positions of the other airframes that cannot get out of the way: state lost, or reporting
@@ -100,8 +107,9 @@ class AgentNode {
   void write_status();
 
   config::Preset preset_;
-  AgentOptions options_;
+  VehicleOptions options_;
   std::unique_ptr<core::Guidance> guidance_;
+  const core::Role role_;
   std::shared_ptr<spdlog::logger> log_;
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;

@@ -1,4 +1,4 @@
-#include "flock/agent/agent_node.hpp"
+#include "flock/agent/vehicle_node.hpp"
 
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/convert.hpp"
@@ -20,35 +20,36 @@ double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
 constexpr double kDuplicateHoldoffS = 1.0;
 }  // namespace
 
-AgentNode::AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<core::Guidance> guidance)
+VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance)
     : preset_(preset),
       options_(std::move(options)),
       guidance_(std::move(guidance)),
-      log_(dds::make_logger((options_.leader ? "leader." : "agent.") + std::to_string(options_.id))),
+      role_(guidance_->role()),
+      log_(dds::make_logger(std::string(node_name(role_)) + "." + std::to_string(options_.id))),
       rejects_(log_),
       status_(options_.status_file),
-      machine_(preset.failsafe, !options_.leader),
+      machine_(preset.failsafe, role_ == core::Role::kFollower),
       state_loss_(preset.failsafe.link_window_s),
       dt_s_(preset.mrf.period_s),
       obstacle_range_m_(preset.mrf.desired_distance_m()) {}
 
-AgentNode::~AgentNode() { participant_.reset(); }
+VehicleNode::~VehicleNode() { participant_.reset(); }
 
-std::expected<std::unique_ptr<AgentNode>, dds::DdsError> AgentNode::create(const dds::ParticipantOptions& dds,
+std::expected<std::unique_ptr<VehicleNode>, dds::DdsError> VehicleNode::create(const dds::ParticipantOptions& dds,
                                                                            const config::Preset& preset,
-                                                                           const AgentOptions& options) {
+                                                                           const VehicleOptions& options,
+                                                                           std::unique_ptr<core::Guidance> guidance) {
   if (options.id < 1 || options.id > 254) {
     return std::unexpected(dds::DdsError{dds::DdsErrc::kBadOption, "--id " + std::to_string(options.id) + " is outside 1..254"});
   }
-  auto guidance = options.leader ? config::make_leader_guidance(preset) : config::make_follower_guidance(preset, options.controller);
-  if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kBadOption, guidance.error()});
-  std::unique_ptr<AgentNode> self(new AgentNode(preset, options, std::move(*guidance)));
+  if (!guidance) return std::unexpected(dds::DdsError{dds::DdsErrc::kBadOption, "no guidance"});
+  std::unique_ptr<VehicleNode> self(new VehicleNode(preset, options, std::move(guidance)));
   if (auto c = self->connect(dds); !c) return std::unexpected(c.error());
   if (auto d = self->check_duplicate_id(); !d) return std::unexpected(d.error());
   return self;
 }
 
-std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOptions& dds) {
+std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOptions& dds) {
   auto participant = dds::Participant::create(dds);
   if (!participant) return std::unexpected(participant.error());
   participant_ = std::move(*participant);
@@ -84,7 +85,7 @@ std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOpti
   return {};
 }
 
-std::expected<void, dds::DdsError> AgentNode::check_duplicate_id() {
+std::expected<void, dds::DdsError> VehicleNode::check_duplicate_id() {
   if (options_.id_check_s <= 0) return {};
   std::this_thread::sleep_for(std::chrono::duration<double>(options_.id_check_s));
   std::lock_guard lock(mutex_);
@@ -97,7 +98,7 @@ std::expected<void, dds::DdsError> AgentNode::check_duplicate_id() {
   return {};
 }
 
-void AgentNode::on_deadline_missed(const char* topic, std::uint32_t count) {
+void VehicleNode::on_deadline_missed(const char* topic, std::uint32_t count) {
   std::lock_guard lock(mutex_);
   deadline_misses_ += count;
   if (warn_limit_.allow(std::string("deadline.") + topic)) {
@@ -105,7 +106,7 @@ void AgentNode::on_deadline_missed(const char* topic, std::uint32_t count) {
   }
 }
 
-void AgentNode::on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) {
+void VehicleNode::on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) {
   {
     std::lock_guard lock(mutex_);
     if (own_pose_instance_ && s.last_instance_handle != *own_pose_instance_) return;  // another id's pose
@@ -113,7 +114,7 @@ void AgentNode::on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedD
   on_deadline_missed("pose", s.total_count_change);
 }
 
-void AgentNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
+void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
   if (p.id() != static_cast<std::uint32_t>(options_.id)) {
     // Another vehicle's pose: kept only as where its airframe is, should its state stop. A bad
     // one is dropped here and counted by that vehicle's own agent.
@@ -153,7 +154,7 @@ void AgentNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::S
   if (auto* w = wake_.load()) w->notify();
 }
 
-void AgentNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
+void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
   if (auto bad = dds::validate(s, limits_)) {
     rejects_.reject("state", s.id(), *bad);
     return;
@@ -196,7 +197,7 @@ void AgentNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
   if (s.role() == msg::ROLE_LEADER) leader_rx_s_ = now;
 }
 
-void AgentNode::on_state_liveliness(const fdds::LivelinessChangedStatus& s) {
+void VehicleNode::on_state_liveliness(const fdds::LivelinessChangedStatus& s) {
   if (s.not_alive_count_change <= 0) return;
   std::lock_guard lock(mutex_);
   for (auto& [id, o] : others_) {
@@ -207,11 +208,11 @@ void AgentNode::on_state_liveliness(const fdds::LivelinessChangedStatus& s) {
   }
 }
 
-bool AgentNode::commanding_locked(double now_s) const {
+bool VehicleNode::commanding_locked(double now_s) const {
   return !(running_ && duplicate_rx_s_ && now_s - *duplicate_rx_s_ <= kDuplicateHoldoffS);
 }
 
-dds::Freshness AgentNode::freshness(double now_s) const {
+dds::Freshness VehicleNode::freshness(double now_s) const {
   dds::Freshness f;
   if (pose_) f.pose_age_s = now_s - pose_rx_s_;
   f.state_loss_fraction = state_loss_.loss_fraction(now_s);
@@ -226,7 +227,7 @@ dds::Freshness AgentNode::freshness(double now_s) const {
   return f;
 }
 
-void AgentNode::log_transition(const dds::Transition& t, double now_s) {
+void VehicleNode::log_transition(const dds::Transition& t, double now_s) {
   const double w = wall_s();
   const std::string text = std::string(dds::to_string(t.from)) + " -> " + std::string(dds::to_string(t.to)) +
                            " (" + std::string(dds::to_string(t.reason)) + ")";
@@ -267,7 +268,7 @@ void AgentNode::log_transition(const dds::Transition& t, double now_s) {
   }
 }
 
-void AgentNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInfo& info) {
+void VehicleNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInfo& info) {
   if (auto bad = dds::validate(m, limits_)) {
     rejects_.reject("mission_command", m.target_id(), *bad);
     return;
@@ -293,7 +294,7 @@ void AgentNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInfo&
   publish(std::move(out));
 }
 
-std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pose_triggered) {
+std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool pose_triggered) {
   ++steps_;
   const dds::Freshness fresh = freshness(now_s);
   if (fresh.state_loss_fraction) state_loss_max_ = std::max(state_loss_max_, *fresh.state_loss_fraction);
@@ -308,7 +309,7 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   const bool planar = preset_.mrf.dimension == 2;
   core::VehicleState self;
   self.id = options_.id;
-  self.role = options_.leader ? core::Role::kLeader : core::Role::kFollower;
+  self.role = role_;
   self.position_m = dds::to_vec(pose_->position_enu_m());
   self.velocity_mps = velocity_est_mps_;
   self.last_input_mps2 = last_input_mps2_;
@@ -352,62 +353,40 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
     }
     // Bring the neighbour to the instant of our own pose: on one clock, its state is older by
     // the phase between its step and ours (up to one period).
-    core::VehicleState n = dds::to_core(o.state, planar);
     const double lag_s = std::clamp(dds::stamp_difference_s(pose_->stamp_ns(), o.state.stamp_ns()), 0.0,
                                     preset_.failsafe.neighbour_timeout_s);
-    // The neighbour flies v + u·t after its state (its command is v* = v + u*·Δt): the same
-    // prediction core uses, over the lag.
-    n.position_m += n.velocity_mps * lag_s + 0.5 * lag_s * lag_s * n.last_input_mps2;
-    n.velocity_mps += n.last_input_mps2 * std::min(lag_s, dt_s_);
-    others.push_back(n);
+    others.push_back(core::predict_neighbour(dds::to_core(o.state, planar), lag_s, dt_s_));
   }
 
   core::Vec3 v = core::Vec3::Zero();
   core::Vec3 u = core::Vec3::Zero();
   std::vector<int> neighbours;
   const dds::Action action = machine_.action();
-  if (action == dds::Action::kHoldSeparated && !options_.leader) {
-    // Hold = hover in place while keeping separation: the leader (fresh, or its last known state if
-    // it is lost: its airframe is still there) enters the clique as a stationary vehicle, so v_l = 0.
-    bool have = false;
-    for (auto& n : others) {
-      if (n.role != core::Role::kLeader) continue;
-      n.velocity_mps.setZero();
-      n.last_input_mps2.setZero();
-      have = true;
-    }
-    for (const auto& [id, o] : others_) {
-      if (have || o.state.role() != msg::ROLE_LEADER) continue;
-      have = true;
-      // A lost leader near us is already in as an obstacle (role follower): it becomes the
-      // stationary leader of the hold, at its pose.
-      const auto obstacle = std::find_if(others.begin(), others.end(),
-                                         [&](const core::VehicleState& n) { return n.id == static_cast<int>(id); });
-      if (obstacle != others.end()) {
-        obstacle->role = core::Role::kLeader;
-        continue;
-      }
-      core::VehicleState n = dds::to_core(o.state, planar);
-      n.velocity_mps.setZero();
-      n.last_input_mps2.setZero();
-      others.push_back(n);
-      have = true;
-    }
-  }
-  const bool guided = action == dds::Action::kFlock || (action == dds::Action::kHoldSeparated && !options_.leader);
-  if (guided) {
+  std::optional<core::GuidanceOutput> g;
+  if (action == dds::Action::kFlock) {
     if (!guided_) guidance_->on_resume(self, now_s);
-    const std::vector<core::Vec3> passive = options_.leader ? passive_airframes_locked(now_s, planar)
-                                                            : std::vector<core::Vec3>{};
-    const auto g = guidance_->step(self, others, passive, now_s, dt_s_);
-    if (g.valid) {
-      v = g.velocity_cmd_mps;
-      u = g.input_mps2;
+    g = guidance_->step(self, others, passive_airframes_locked(now_s, planar), now_s, dt_s_);
+  } else if (action == dds::Action::kHoldSeparated) {
+    // Hold = hover in place while keeping separation, around the leader made stationary: the
+    // fresh one, or its last known state if it is lost (its airframe is still there).
+    std::optional<core::VehicleState> last_known_leader;
+    for (const auto& [id, o] : others_) {
+      if (o.state.role() != msg::ROLE_LEADER) continue;
+      last_known_leader = dds::to_core(o.state, planar);
+      break;
+    }
+    g = guidance_->hold(self, others, last_known_leader, now_s, dt_s_);
+  }
+  if (g) {
+    if (g->valid) {
+      v = g->velocity_cmd_mps;
+      u = g->input_mps2;
     } else if (warn_limit_.allow("invalid")) {
       log_->warn("controller refused non-finite inputs: hovering this step");
     }
-    neighbours = g.neighbour_ids;
+    neighbours = g->neighbour_ids;
   }
+  const bool guided = g.has_value();
   guided_ = guided;
   if (jog_ && machine_.mode() == dds::Mode::kHold && machine_.reason() == dds::Reason::kOperator) {
     if (now_s < jog_->first) {
@@ -421,7 +400,7 @@ std::optional<AgentNode::Outgoing> AgentNode::step_locked(double now_s, bool pos
   return outgoing_locked(v, u, neighbours, pose_triggered);
 }
 
-std::vector<core::Vec3> AgentNode::passive_airframes_locked(double now_s, bool planar) const {
+std::vector<core::Vec3> VehicleNode::passive_airframes_locked(double now_s, bool planar) const {
   std::vector<core::Vec3> out;
   for (const auto& [id, o] : others_) {
     core::OtherVehicle known;
@@ -440,7 +419,7 @@ std::vector<core::Vec3> AgentNode::passive_airframes_locked(double now_s, bool p
   return out;
 }
 
-void AgentNode::publish(std::optional<Outgoing> out) {
+void VehicleNode::publish(std::optional<Outgoing> out) {
   if (!out) return;
   bool commanding = true;
   {
@@ -451,7 +430,7 @@ void AgentNode::publish(std::optional<Outgoing> out) {
   state_writer_.write(out->state);
 }
 
-AgentNode::Outgoing AgentNode::outgoing_locked(const core::Vec3& v, const core::Vec3& u,
+VehicleNode::Outgoing VehicleNode::outgoing_locked(const core::Vec3& v, const core::Vec3& u,
                                                const std::vector<int>& neighbours, bool pose_triggered) {
   const std::int64_t stamp = dds::wall_now_ns();
   msg::VelocityCommand c;
@@ -465,7 +444,7 @@ AgentNode::Outgoing AgentNode::outgoing_locked(const core::Vec3& v, const core::
 
   msg::UavState s;
   s.id(static_cast<std::uint32_t>(options_.id));
-  s.role(options_.leader ? msg::ROLE_LEADER : msg::ROLE_FOLLOWER);
+  s.role(role_ == core::Role::kLeader ? msg::ROLE_LEADER : msg::ROLE_FOLLOWER);
   s.mode(dds::to_msg(machine_.mode()));
   s.reason(dds::to_msg(machine_.reason()));
   s.stamp_ns(pose_->stamp_ns());  // the state is as old as the pose it was computed from
@@ -483,9 +462,9 @@ AgentNode::Outgoing AgentNode::outgoing_locked(const core::Vec3& v, const core::
   return Outgoing{c, s};
 }
 
-void AgentNode::write_status() {
+void VehicleNode::write_status() {
   std::lock_guard lock(mutex_);
-  status_.set("node", std::string(options_.leader ? "leader" : "agent"));
+  status_.set("node", std::string(node_name(role_)));
   status_.set("id", options_.id);
   status_.set("mode", std::string(dds::to_string(machine_.mode())));
   status_.set("reason", std::string(dds::to_string(machine_.reason())));
@@ -514,7 +493,7 @@ void AgentNode::write_status() {
   status_.write();
 }
 
-int AgentNode::run(dds::StopSignal& stop) {
+int VehicleNode::run(dds::StopSignal& stop) {
   wake_ = &stop;
   {
     std::lock_guard lock(mutex_);
@@ -525,7 +504,7 @@ int AgentNode::run(dds::StopSignal& stop) {
     std::lock_guard lock(mutex_);
     if (auto t = machine_.on_mission(dds::Mission::kStart, now0, freshness(now0))) log_transition(*t, now0);
   }
-  log_->info("running: {} every {:.0f} ms", options_.leader ? "path" : "controller", dt_s_ * 1e3);
+  log_->info("running: {} every {:.0f} ms", role_ == core::Role::kLeader ? "path" : "controller", dt_s_ * 1e3);
   double last_step = now0;
   double next_status = now0;
   auto new_pose = [this] {
