@@ -22,3 +22,10 @@ add_library(flock_runlog STATIC src/run_recorder.cpp)
 add_library(flock::runlog ALIAS flock_runlog)
 target_include_directories(flock_runlog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flock_runlog PUBLIC flock::core nlohmann_json::nlohmann_json PRIVATE flock::data_dir)
+
+# flock::failsafe — the vehicles' failsafe mode machine (pure: no DDS, no clock).
+add_library(flock_failsafe STATIC src/failsafe/mode_machine.cpp)
+add_library(flock::failsafe ALIAS flock_failsafe)
+target_include_directories(flock_failsafe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(flock_failsafe PUBLIC flock::config)
+set_target_properties(flock_failsafe PROPERTIES POSITION_INDEPENDENT_CODE ON)

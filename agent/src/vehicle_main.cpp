@@ -30,16 +30,16 @@ int vehicle_main(int argc, char** argv, core::Role role) {
     app.add_flag("--autostart", options.autostart, "Start flocking without waiting for a START mission");
   }
   app.add_option("--id-check-s", options.id_check_s, "Listen this long for a duplicate id before starting")
-      ->capture_default_str()->check(dds::finite_in(0.0, 60.0));
+      ->capture_default_str()->check(app::finite_in(0.0, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
-  if (auto rc = dds::parse_command_line(app, argc, argv)) return *rc;
-  dds::StopSignal stop;             // before the node: it outlives the node's callbacks
-  dds::install_stop_handlers(stop);  // before any thread
+  if (auto rc = app::parse_command_line(app, argc, argv)) return *rc;
+  app::StopSignal stop;             // before the node: it outlives the node's callbacks
+  app::install_stop_handlers(stop);  // before any thread
 
   auto participant = dds::apply_common_options(
       common, leader ? std::string("flock-leader") : "flock-agent-" + std::to_string(options.id));
   if (!participant) return std::fprintf(stderr, "%s\n", participant.error().c_str()), to_int(ExitCode::kBadInput);
-  auto log = dds::make_logger(std::string(node_name(role)) + "." + std::to_string(options.id));
+  auto log = app::make_logger(std::string(node_name(role)) + "." + std::to_string(options.id));
   auto preset = config::load_preset(common.preset, common.scenario);
   if (!preset) return log->error("{}", preset.error().message), to_int(ExitCode::kBadInput);
   auto guidance = leader ? config::make_leader_guidance(*preset) : config::make_follower_guidance(*preset, controller);

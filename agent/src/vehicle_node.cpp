@@ -1,6 +1,6 @@
 #include "flock/agent/vehicle_node.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
 #include <flock/core/jog.hpp>
@@ -11,11 +11,11 @@
 
 namespace flock::agent {
 
-using dds::mono_now_s;
+using app::mono_now_s;
 namespace fdds = eprosima::fastdds::dds;
 
 namespace {
-double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
+double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 /// A second writer of our own id silences our velocity commands until it has been quiet this long.
 constexpr double kDuplicateHoldoffS = 1.0;
 }  // namespace
@@ -25,7 +25,7 @@ VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, s
       options_(std::move(options)),
       guidance_(std::move(guidance)),
       role_(guidance_->role()),
-      log_(dds::make_logger(std::string(node_name(role_)) + "." + std::to_string(options_.id))),
+      log_(app::make_logger(std::string(node_name(role_)) + "." + std::to_string(options_.id))),
       rejects_(log_),
       status_(options_.status_file),
       machine_(preset.failsafe, role_ == core::Role::kFollower),
@@ -212,8 +212,8 @@ bool VehicleNode::commanding_locked(double now_s) const {
   return !(running_ && duplicate_rx_s_ && now_s - *duplicate_rx_s_ <= kDuplicateHoldoffS);
 }
 
-dds::Freshness VehicleNode::freshness(double now_s) const {
-  dds::Freshness f;
+failsafe::Freshness VehicleNode::freshness(double now_s) const {
+  failsafe::Freshness f;
   if (pose_) f.pose_age_s = now_s - pose_rx_s_;
   f.state_loss_fraction = state_loss_.loss_fraction(now_s);
   for (const auto& [id, o] : others_) {
@@ -227,35 +227,35 @@ dds::Freshness VehicleNode::freshness(double now_s) const {
   return f;
 }
 
-void VehicleNode::log_transition(const dds::Transition& t, double now_s) {
+void VehicleNode::log_transition(const failsafe::Transition& t, double now_s) {
   const double w = wall_s();
-  const std::string text = std::string(dds::to_string(t.from)) + " -> " + std::string(dds::to_string(t.to)) +
-                           " (" + std::string(dds::to_string(t.reason)) + ")";
-  if (t.to == dds::Mode::kHold || t.to == dds::Mode::kLanding || t.to == dds::Mode::kEmergency) {
+  const std::string text = std::string(failsafe::to_string(t.from)) + " -> " + std::string(failsafe::to_string(t.to)) +
+                           " (" + std::string(failsafe::to_string(t.reason)) + ")";
+  if (t.to == failsafe::Mode::kHold || t.to == failsafe::Mode::kLanding || t.to == failsafe::Mode::kEmergency) {
     log_->warn("mode {}", text);
   } else {
     log_->info("mode {}", text);
   }
   status_.event(w, text);
-  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kPoseLost) {
+  if (t.to == failsafe::Mode::kHold && t.reason == failsafe::Reason::kPoseLost) {
     status_.set("pose_lost_last_pose_t_s", pose_rx_wall_s_);
     status_.set("pose_lost_hold_t_s", w);
     log_->warn("own pose lost: last sample {:.0f} ms ago; hovering, landing in {:.2f} s unless it returns",
                (now_s - pose_rx_s_) * 1e3, preset_.failsafe.land_after_s);
   }
-  if (t.to == dds::Mode::kLanding && t.reason == dds::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
-  if (t.reason == dds::Reason::kLinkDegraded) {
+  if (t.to == failsafe::Mode::kLanding && t.reason == failsafe::Reason::kPoseLost) status_.set("pose_lost_landing_t_s", w);
+  if (t.reason == failsafe::Reason::kLinkDegraded) {
     const double loss = state_loss_.loss_fraction(now_s).value_or(0.0);
     const auto& fs = preset_.failsafe;
     // Once per hold: not again when it comes back after a pose-lost blip inside it.
-    if (t.to == dds::Mode::kHold && now_s == machine_.link_hold_since_s()) {
+    if (t.to == failsafe::Mode::kHold && now_s == machine_.link_hold_since_s()) {
       status_.set("link_degraded_hold_t_s", w);
       status_.set("link_degraded_hold_loss_fraction", loss);
       log_->warn("link degraded: {:.0f} % of the other vehicles' state samples lost over the last {:.1f} s (hold "
                  "above {:.0f} %); holding, landing in {:.1f} s unless it recovers to {:.0f} %",
                  loss * 100, fs.link_window_s, fs.link_hold_loss_fraction * 100, fs.link_land_after_s,
                  fs.link_resume_loss_fraction * 100);
-    } else if (t.to == dds::Mode::kLanding) {
+    } else if (t.to == failsafe::Mode::kLanding) {
       status_.set("link_degraded_landing_t_s", w);
       log_->warn("link still degraded after {:.1f} s: {:.0f} % of the state samples lost; landing",
                  fs.link_land_after_s, loss * 100);
@@ -263,7 +263,7 @@ void VehicleNode::log_transition(const dds::Transition& t, double now_s) {
   }
 
   // When the hold began: a pose-lost blip inside it (HOLD -> HOLD) does not restart it.
-  if (t.to == dds::Mode::kHold && t.reason == dds::Reason::kLeaderLost && t.from != dds::Mode::kHold) {
+  if (t.to == failsafe::Mode::kHold && t.reason == failsafe::Reason::kLeaderLost && t.from != failsafe::Mode::kHold) {
     status_.set("leader_lost_hold_t_s", w);
   }
 }
@@ -278,14 +278,14 @@ void VehicleNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInf
   std::optional<Outgoing> out;
   std::unique_lock lock(mutex_);
   if (!mission_gate_.admit(m, info, *log_)) return;
-  const dds::Mission mission = dds::from_msg(m.kind());
-  log_->info("mission {} ({})", dds::to_string(mission), m.target_id() == 0 ? "all" : "this vehicle");
+  const failsafe::Mission mission = dds::from_msg(m.kind());
+  log_->info("mission {} ({})", failsafe::to_string(mission), m.target_id() == 0 ? "all" : "this vehicle");
   if (auto t = machine_.on_mission(mission, now, freshness(now))) log_transition(*t, now);
-  if (mission == dds::Mission::kJog) {
+  if (mission == failsafe::Mission::kJog) {
     jog_ = std::make_pair(now + m.jog_duration_s(), dds::to_vec(m.jog_velocity_enu_mps()));
   }
-  if (mission == dds::Mission::kEmergencyStop) {
-    estop_latency_ms_ = static_cast<double>(dds::wall_now_ns() - m.stamp_ns()) * 1e-6;
+  if (mission == failsafe::Mission::kEmergencyStop) {
+    estop_latency_ms_ = static_cast<double>(app::wall_now_ns() - m.stamp_ns()) * 1e-6;
     status_.set("estop_latency_ms", estop_latency_ms_);
     log_->warn("EMERGENCY_STOP received {:.1f} ms after it was sent: zero velocity, motors off", estop_latency_ms_);
     if (pose_) out = outgoing_locked(core::Vec3::Zero(), core::Vec3::Zero(), {}, false);
@@ -296,7 +296,7 @@ void VehicleNode::on_mission(const msg::MissionCommand& m, const fdds::SampleInf
 
 std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool pose_triggered) {
   ++steps_;
-  const dds::Freshness fresh = freshness(now_s);
+  const failsafe::Freshness fresh = freshness(now_s);
   if (fresh.state_loss_fraction) state_loss_max_ = std::max(state_loss_max_, *fresh.state_loss_fraction);
   if (auto t = machine_.update(now_s, fresh)) log_transition(*t, now_s);
   if (!pose_) return std::nullopt;  // nothing known about ourselves yet: stay silent
@@ -353,7 +353,7 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
     }
     // Bring the neighbour to the instant of our own pose: on one clock, its state is older by
     // the phase between its step and ours (up to one period).
-    const double lag_s = std::clamp(dds::stamp_difference_s(pose_->stamp_ns(), o.state.stamp_ns()), 0.0,
+    const double lag_s = std::clamp(app::stamp_difference_s(pose_->stamp_ns(), o.state.stamp_ns()), 0.0,
                                     preset_.failsafe.neighbour_timeout_s);
     others.push_back(core::predict_neighbour(dds::to_core(o.state, planar), lag_s, dt_s_));
   }
@@ -361,12 +361,12 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
   core::Vec3 v = core::Vec3::Zero();
   core::Vec3 u = core::Vec3::Zero();
   std::vector<int> neighbours;
-  const dds::Action action = machine_.action();
+  const failsafe::Action action = machine_.action();
   std::optional<core::GuidanceOutput> g;
-  if (action == dds::Action::kFlock) {
+  if (action == failsafe::Action::kFlock) {
     if (!guided_) guidance_->on_resume(self, now_s);
     g = guidance_->step(self, others, passive_airframes_locked(now_s, planar), now_s, dt_s_);
-  } else if (action == dds::Action::kHoldSeparated) {
+  } else if (action == failsafe::Action::kHoldSeparated) {
     // Hold = hover in place while keeping separation, around the leader made stationary: the
     // fresh one, or its last known state if it is lost (its airframe is still there).
     std::optional<core::VehicleState> last_known_leader;
@@ -388,7 +388,7 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
   }
   const bool guided = g.has_value();
   guided_ = guided;
-  if (jog_ && machine_.mode() == dds::Mode::kHold && machine_.reason() == dds::Reason::kOperator) {
+  if (jog_ && machine_.mode() == failsafe::Mode::kHold && machine_.reason() == failsafe::Reason::kOperator) {
     if (now_s < jog_->first) {
       v = core::jog_velocity(jog_->second, self, others, preset_.mrf.max_speed_mps, preset_.mrf.desired_distance_m());
     } else {
@@ -432,7 +432,7 @@ void VehicleNode::publish(std::optional<Outgoing> out) {
 
 VehicleNode::Outgoing VehicleNode::outgoing_locked(const core::Vec3& v, const core::Vec3& u,
                                                const std::vector<int>& neighbours, bool pose_triggered) {
-  const std::int64_t stamp = dds::wall_now_ns();
+  const std::int64_t stamp = app::wall_now_ns();
   msg::VelocityCommand c;
   c.id(static_cast<std::uint32_t>(options_.id));
   c.stamp_ns(stamp);
@@ -466,8 +466,8 @@ void VehicleNode::write_status() {
   std::lock_guard lock(mutex_);
   status_.set("node", std::string(node_name(role_)));
   status_.set("id", options_.id);
-  status_.set("mode", std::string(dds::to_string(machine_.mode())));
-  status_.set("reason", std::string(dds::to_string(machine_.reason())));
+  status_.set("mode", std::string(failsafe::to_string(machine_.mode())));
+  status_.set("reason", std::string(failsafe::to_string(machine_.reason())));
   status_.set("steps", static_cast<double>(steps_));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
@@ -493,7 +493,7 @@ void VehicleNode::write_status() {
   status_.write();
 }
 
-int VehicleNode::run(dds::StopSignal& stop) {
+int VehicleNode::run(app::StopSignal& stop) {
   wake_ = &stop;
   {
     std::lock_guard lock(mutex_);
@@ -502,7 +502,7 @@ int VehicleNode::run(dds::StopSignal& stop) {
   const double now0 = mono_now_s();
   if (options_.autostart) {
     std::lock_guard lock(mutex_);
-    if (auto t = machine_.on_mission(dds::Mission::kStart, now0, freshness(now0))) log_transition(*t, now0);
+    if (auto t = machine_.on_mission(failsafe::Mission::kStart, now0, freshness(now0))) log_transition(*t, now0);
   }
   log_->info("running: {} every {:.0f} ms", role_ == core::Role::kLeader ? "path" : "controller", dt_s_ * 1e3);
   double last_step = now0;

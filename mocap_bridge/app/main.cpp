@@ -3,7 +3,7 @@
 
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/exit_code.hpp"
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -29,29 +29,29 @@ int main(int argc, char** argv) {
   app.add_option("--up-axis", up_axis, "Motive's up axis: y (default) or z")->capture_default_str();
   app.add_option("--natnet-version", version, "Parse frames as this version (e.g. 4.1) instead of SERVERINFO's");
   app.add_option("--mocap-rate-hz", options.mocap_rate_hz, "Motive frame rate; pose deadline = 3 periods")
-      ->capture_default_str()->check(flock::dds::finite_in(1.0, 1000.0));
+      ->capture_default_str()->check(flock::app::finite_in(1.0, 1000.0));
   auto& t = options.tracking;
   app.add_option("--position-noise-m", t.estimator.position_noise_m,
                  "Motive's position noise (1 sigma); sets the velocity filter's gains")
-      ->capture_default_str()->check(flock::dds::finite_in(1e-6, 0.1));
+      ->capture_default_str()->check(flock::app::finite_in(1e-6, 0.1));
   app.add_option("--acceleration-psd", t.estimator.acceleration_psd_m2ps3,
                  "Velocity filter's process noise (white acceleration, m^2/s^3): lower is smoother and lags more")
-      ->capture_default_str()->check(flock::dds::finite_in(1e-6, 10.0));
+      ->capture_default_str()->check(flock::app::finite_in(1e-6, 10.0));
   app.add_option("--max-body-speed-mps", t.estimator.max_speed_mps,
                  "Velocity estimates are clamped to this; the jump gate allows this speed")
-      ->capture_default_str()->check(flock::dds::finite_in(0.1, 50.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.1, 50.0));
   app.add_option("--jump-gate-m", t.jump_gate_m,
                  "A pose this far (plus max speed x dt) from its track is refused: body untracked")
-      ->capture_default_str()->check(flock::dds::finite_in(0.001, 10.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.001, 10.0));
   app.add_option("--frozen-body-s", t.frozen_body_s,
                  "A body whose pose stays bit-identical this long is untracked (0: off)")
-      ->capture_default_str()->check(flock::dds::finite_in(0.0, 10.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.0, 10.0));
   app.add_option("--track-reinit-s", t.estimator.reinit_after_s,
                  "A body without an accepted pose this long starts a new track")
-      ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
-  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
-  flock::dds::install_stop_handlers(stop);  // before any thread
+      ->capture_default_str()->check(flock::app::finite_in(0.01, 60.0));
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
+  flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::app::install_stop_handlers(stop);  // before any thread
 
   for (const auto& b : bodies) {
     auto mapping = flock::natnet::parse_body_mapping(b);
@@ -69,6 +69,6 @@ int main(int argc, char** argv) {
   auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto node = flock::mocap::MocapBridgeNode::create(*dds, std::move(options));
-  if (!node) return flock::dds::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
+  if (!node) return flock::app::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

@@ -1,7 +1,7 @@
 #include "mocap_bridge_node.hpp"
 
-#include "flock/common/dds/clock.hpp"
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/clock.hpp"
+#include "flock/common/app/logging.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +45,7 @@ std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::cr
 MocapBridgeNode::MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client)
     : options_(std::move(options)),
       client_(std::move(client)),
-      log_(dds::make_logger("mocap_bridge")),
+      log_(app::make_logger("mocap_bridge")),
       tracker_(options_.tracking) {}
 
 std::string_view MocapBridgeNode::to_string(mocap::FrameVerdict v) {
@@ -74,7 +74,7 @@ bool MocapBridgeNode::publish(const natnet::FrameOfData& frame, double now_s) {
     log_->warn("frame {}: {} mapped rigid bodies not tracked; no pose published for them", frame.frame_number,
                extraction.untracked);
   }
-  const double rx_wall_s = static_cast<double>(dds::wall_now_ns()) * 1e-9;
+  const double rx_wall_s = static_cast<double>(app::wall_now_ns()) * 1e-9;
   const auto stamp_ns = static_cast<std::int64_t>(std::llround(stamp_wall_s(frame, rx_wall_s) * 1e9));
   for (const auto& pose : extraction.poses) {
     const core::Vec3 p(pose.position_enu_m.x, pose.position_enu_m.y, pose.position_enu_m.z);
@@ -161,10 +161,10 @@ void MocapBridgeNode::report(double now_s) {
   }
 }
 
-int MocapBridgeNode::run(dds::StopSignal& stop) {
-  last_stats_s_ = dds::mono_now_s();
+int MocapBridgeNode::run(app::StopSignal& stop) {
+  last_stats_s_ = app::mono_now_s();
   while (!stop.stopped()) {
-    const double now_s = dds::mono_now_s();
+    const double now_s = app::mono_now_s();
     auto polled = client_.poll(now_s, 10);
     if (!polled) {
       if (limiter_.allow("socket")) log_->error("NatNet socket: {}", polled.error().message);

@@ -12,9 +12,9 @@
 // velocity does not spike; a timestamp that does not increase, or an offset jump of more than
 // 0.5 s (Motive restarted), falls back to the receipt time and resynchronises.
 
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 #include "flock/natnet/body_map.hpp"
 #include "flock/mocap/pose_tracker.hpp"
 #include "flock/natnet/natnet_client.hpp"
@@ -41,7 +41,7 @@ class MocapBridgeNode {
  public:
   static std::expected<std::unique_ptr<MocapBridgeNode>, std::string> create(const dds::ParticipantOptions& dds,
                                                                             MocapBridgeOptions options);
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
 
  private:
   MocapBridgeNode(MocapBridgeOptions options, natnet::NatNetClient client);
@@ -56,7 +56,7 @@ class MocapBridgeNode {
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Writer<msg::MocapPose> pose_writer_;
-  dds::RateLimiter limiter_{std::chrono::milliseconds(2000)};
+  app::RateLimiter limiter_{std::chrono::milliseconds(2000)};
   std::uint64_t poses_published_ = 0;
   std::uint64_t untracked_ = 0;
   std::uint64_t unmapped_ = 0;

@@ -1,6 +1,6 @@
 #include "lab_node.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/number_parse.hpp"
 
 #include <flock/common/flight_setup.hpp>
@@ -18,9 +18,9 @@
 namespace flock::simnode {
 namespace {
 
-using dds::mono_now_s;
+using app::mono_now_s;
 
-double wall_s() { return static_cast<double>(dds::wall_now_ns()) * 1e-9; }
+double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 
 std::string_view flight_name(tello::EmulatedFlight f) {
   switch (f) {
@@ -101,7 +101,7 @@ LabNode::LabNode(const config::Preset& preset, LabOptions options, double physic
     : preset_(preset),
       options_(std::move(options)),
       physics_period_s_(physics_period_s),
-      log_(dds::make_logger("sim")),
+      log_(app::make_logger("sim")),
       status_(std::move(status_file)),
       lab_(std::move(lab)) {}
 
@@ -440,14 +440,14 @@ void LabNode::write_status(double now_s) {
   status_.write();
 }
 
-int LabNode::run(dds::StopSignal& stop) {
+int LabNode::run(app::StopSignal& stop) {
   const double frame_period_s = 1.0 / options_.natnet_rate_hz;
   t0_s_ = mono_now_s();
   double last = t0_s_;
   double next_step = t0_s_ + physics_period_s_;
   double next_frame = t0_s_;
   double next_status = t0_s_;
-  dds::RateLimiter limiter{std::chrono::milliseconds(2000)};
+  app::RateLimiter limiter{std::chrono::milliseconds(2000)};
   while (!stop.stopped()) {
     double wake_s = std::min(next_step, next_frame);
     if (!pending_.empty()) wake_s = std::min(wake_s, pending_.front().send_at_s);

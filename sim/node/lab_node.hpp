@@ -22,9 +22,9 @@
 // vehicle's position, the first time its rc in force is `rc 0 0 0 0`, and the horizontal drift
 // from the mark until the vehicle has settled (speed < 0.05 m/s) or its rc changes again.
 
-#include "flock/common/dds/logging.hpp"
-#include "flock/common/dds/run_shell.hpp"
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/logging.hpp"
+#include "flock/common/app/run_shell.hpp"
+#include "flock/common/app/status_file.hpp"
 
 #include <flock/common/config.hpp>
 #include <flock/lab/virtual_lab.hpp>
@@ -86,7 +86,7 @@ class LabNode {
   static std::expected<std::unique_ptr<LabNode>, std::string> create(const config::Preset& preset, int vehicles,
                                                                      unsigned seed, double physics_period_s,
                                                                      std::string status_file, LabOptions options);
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
 
  private:
   struct Vehicle {
@@ -130,7 +130,7 @@ class LabNode {
   LabOptions options_;
   double physics_period_s_;
   std::shared_ptr<spdlog::logger> log_;
-  dds::StatusFile status_;
+  app::StatusFile status_;
   lab::VirtualLab lab_;
   std::vector<Vehicle> vehicles_;
   double t0_s_ = 0.0;

@@ -17,17 +17,17 @@ int main(int argc, char** argv) {
   app.add_option("--vehicles", options.vehicles, "Number of vehicles, leader included (id 1)")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the start positions and model noise")->capture_default_str();
   app.add_option("--pose-rate-hz", options.pose_rate_hz, "Pose rate (0: one per control period)")
-      ->check(flock::dds::finite_in(0.0, 1000.0));
+      ->check(flock::app::finite_in(0.0, 1000.0));
   app.add_option("--drop-pose", drops, "Fault injection ID@T: stop ID's poses T s after START");
   app.add_option("--land-after-no-command-s", options.land_after_no_command_s,
                  "A vehicle whose commands stopped this long lands")
-      ->capture_default_str()->check(flock::dds::finite_in(0.1, 60.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.1, 60.0));
   app.add_option("--status-file", options.status_file, "Write a JSON status report here");
   flock::simnode::LabOptions lab;
   flock::simnode::add_lab_options(app, lab);
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
-  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
-  flock::dds::install_stop_handlers(stop);  // before any thread
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
+  flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::app::install_stop_handlers(stop);  // before any thread
 
   for (const auto& d : drops) {
     auto drop = flock::simnode::parse_drop_pose(d);
@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
   if (lab.enabled) {
     auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,
                                                     options.status_file, lab);
-    if (!lab_node) return flock::dds::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), flock::to_int(flock::ExitCode::kFailure);
+    if (!lab_node) return flock::app::make_logger("sim")->error("cannot start the lab: {}", lab_node.error()), flock::to_int(flock::ExitCode::kFailure);
     return (*lab_node)->run(stop);
   }
   auto node = flock::simnode::SimNode::create(*dds, *preset, options);
-  if (!node) return flock::dds::make_logger("sim")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
+  if (!node) return flock::app::make_logger("sim")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

@@ -1,6 +1,6 @@
 #include "sim_node.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 #include "flock/common/number_parse.hpp"
 
@@ -11,8 +11,8 @@
 
 namespace flock::simnode {
 
-using dds::mono_now_s;
-using dds::wall_now_ns;
+using app::mono_now_s;
+using app::wall_now_ns;
 
 std::expected<std::pair<int, double>, std::string> parse_drop_pose(const std::string& text) {
   const auto at = text.find('@');
@@ -27,7 +27,7 @@ std::expected<std::pair<int, double>, std::string> parse_drop_pose(const std::st
 SimNode::SimNode(const config::Preset& preset, SimOptions options)
     : preset_(preset),
       options_(std::move(options)),
-      log_(dds::make_logger("sim")),
+      log_(app::make_logger("sim")),
       rejects_(log_),
       status_(options_.status_file) {}
 
@@ -246,7 +246,7 @@ void SimNode::write_status() {
   status_.write();
 }
 
-int SimNode::run(dds::StopSignal& stop) {
+int SimNode::run(app::StopSignal& stop) {
   const double pose_period = 1.0 / pose_rate_hz();
   // Physics runs at a finer period than the poses so that a command is applied within a few ms of
   // its arrival, as on a real airframe, rather than at the next pose tick.

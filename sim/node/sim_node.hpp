@@ -10,11 +10,11 @@
 // the experiment scenario (preset box, minimum spacing, --seed). Fault hook for tests:
 // --drop-pose ID@T stops publishing the pose of ID T seconds after the START mission.
 
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/run_shell.hpp"
+#include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
@@ -50,7 +50,7 @@ class SimNode {
   static std::expected<std::unique_ptr<SimNode>, std::string> create(
       const dds::ParticipantOptions& dds, const config::Preset& preset, const SimOptions& options);
   ~SimNode();
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
 
  private:
   struct Vehicle {
@@ -80,7 +80,7 @@ class SimNode {
   std::shared_ptr<spdlog::logger> log_;
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;
-  dds::StatusFile status_;
+  app::StatusFile status_;
   dds::MissionGate mission_gate_;
   std::mutex mutex_;
   std::vector<Vehicle> vehicles_;

@@ -23,18 +23,18 @@ int main(int argc, char** argv) {
   app.add_option("--speed-cm-s", link.speed_cm_s, "Speed scale sent with `speed` (rc 100 = this)")
       ->capture_default_str()->check(CLI::Range(10, 100));
   app.add_option("--yaw-full-scale-deg-s", d.yaw_full_scale_deg_s, "Yaw rate at rc d = 100")
-      ->capture_default_str()->check(flock::dds::finite_in(1.0, 1000.0));
+      ->capture_default_str()->check(flock::app::finite_in(1.0, 1000.0));
   app.add_option("--hover-after-s", link.hover_after_s, "No velocity command this long: rc 0 0 0 0 (default: preset)")
-      ->check(flock::dds::finite_in(0.01, 60.0));
+      ->check(flock::app::finite_in(0.01, 60.0));
   app.add_option("--land-after-s", link.land_after_s, "No velocity command this long: land")
-      ->capture_default_str()->check(flock::dds::finite_in(0.01, 60.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.01, 60.0));
   app.add_option("--rc-resend-s", link.rc_resend_period_s, "Re-send the current rc this often (< 15 s)")
-      ->capture_default_str()->check(flock::dds::finite_in(0.02, 10.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.02, 10.0));
   app.add_option("--pose-timeout-s", options.pose_timeout_s, "Yaw older than this: hover")
-      ->capture_default_str()->check(flock::dds::finite_in(0.01, 10.0));
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
-  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
-  flock::dds::install_stop_handlers(stop);  // before any thread
+      ->capture_default_str()->check(flock::app::finite_in(0.01, 10.0));
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
+  flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::app::install_stop_handlers(stop);  // before any thread
 
   for (const auto& text : drones) {
     auto drone = flock::tello::parse_drone_mapping(text);
@@ -50,6 +50,6 @@ int main(int argc, char** argv) {
     return std::fprintf(stderr, "--land-after-s %g must be greater than --hover-after-s %g\n", link.land_after_s,
                         link.hover_after_s), flock::to_int(flock::ExitCode::kBadInput);
   auto node = flock::tellonode::TelloBridgeNode::create(*dds, *preset, std::move(options));
-  if (!node) return flock::dds::make_logger("tello_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
+  if (!node) return flock::app::make_logger("tello_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);
 }

@@ -1,6 +1,6 @@
 #include "tello_bridge_node.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +19,7 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
   auto driver = tello::TelloDriver::create(options.driver);
   if (!driver) return std::unexpected(driver.error());
   std::unique_ptr<TelloBridgeNode> self(new TelloBridgeNode(std::move(options), std::move(*driver)));
-  self->driver_.start(dds::mono_now_s());  // rc 0 0 0 0 to every drone, then `command`: before DDS
+  self->driver_.start(app::mono_now_s());  // rc 0 0 0 0 to every drone, then `command`: before DDS
   tello::HoverWatchdogConfig wd;
   wd.local_ip = self->options_.driver.local_ip;
   wd.stall_after_s = self->options_.stall_hover_s;
@@ -48,7 +48,7 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
     const double yaw = yaw_from(p.orientation());
     if (!std::isfinite(yaw)) return;
     std::lock_guard lock(raw->mutex_);
-    raw->yaw_[p.id()] = PoseYaw{yaw, dds::mono_now_s()};
+    raw->yaw_[p.id()] = PoseYaw{yaw, app::mono_now_s()};
   };
   if (auto r = self->participant_->make_reader<msg::MocapPose>(pose_cb); !r) return std::unexpected(r.error().message);
   dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
@@ -87,7 +87,7 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
 TelloBridgeNode::TelloBridgeNode(TelloBridgeOptions options, tello::TelloDriver driver)
     : options_(std::move(options)),
       driver_(std::move(driver)),
-      log_(dds::make_logger("tello_bridge")),
+      log_(app::make_logger("tello_bridge")),
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
 TelloBridgeNode::~TelloBridgeNode() {
@@ -234,7 +234,7 @@ void TelloBridgeNode::publish_status(double now_s) {
     const auto recent = [&](const std::optional<double>& t) { return t && now_s - *t <= options_.link_timeout_s; };
     msg::VehicleStatus s;
     s.id(static_cast<std::uint32_t>(id));
-    s.stamp_ns(dds::wall_now_ns());
+    s.stamp_ns(app::wall_now_ns());
     s.battery_pct(st->last_state ? static_cast<double>(st->last_state->battery_pct) : -1.0);
     s.link_ok(st->phase == tello::LinkPhase::ready && (recent(st->last_reply_s) || recent(st->last_state_s)));
     s.flying(st->flight == tello::FlightState::flying || st->flight == tello::FlightState::taking_off ||
@@ -248,7 +248,7 @@ void TelloBridgeNode::publish_status(double now_s) {
 }
 
 void TelloBridgeNode::shutdown() {
-  const double now_s = dds::mono_now_s();
+  const double now_s = app::mono_now_s();
   for (const auto& [id, v] : vehicles_) {
     const auto* st = driver_.status(id);
     if (st != nullptr && (st->flight == tello::FlightState::flying || st->flight == tello::FlightState::taking_off)) {
@@ -257,17 +257,17 @@ void TelloBridgeNode::shutdown() {
     }
   }
   const double end_s = now_s + options_.shutdown_flush_s;
-  while (dds::mono_now_s() < end_s) {
-    (void)driver_.poll(dds::mono_now_s(), 10);
+  while (app::mono_now_s() < end_s) {
+    (void)driver_.poll(app::mono_now_s(), 10);
     watchdog_->feed();
   }
   log_events();
 }
 
-int TelloBridgeNode::run(dds::StopSignal& stop) {
-  const auto systemd_watchdog_s = dds::sd_watchdog_period_s();
+int TelloBridgeNode::run(app::StopSignal& stop) {
+  const auto systemd_watchdog_s = app::sd_watchdog_period_s();
   if (systemd_watchdog_s) log_->info("systemd watchdog: {:.2f} s, fed by the loop", *systemd_watchdog_s);
-  (void)dds::sd_notify("READY=1");
+  (void)app::sd_notify("READY=1");
   double last_sd_feed_s = 0.0;
   while (!stop.stopped()) {
     watchdog_->feed();
@@ -282,19 +282,19 @@ int TelloBridgeNode::run(dds::StopSignal& stop) {
       log_->warn("inbox full: {} samples dropped so far (more than {} queued)", dropped, kMaxInbox);
       inbox_dropped_logged_ = dropped;
     }
-    if (systemd_watchdog_s && dds::mono_now_s() - last_sd_feed_s >= 0.5 * *systemd_watchdog_s) {
-      last_sd_feed_s = dds::mono_now_s();
-      (void)dds::sd_notify("WATCHDOG=1");
+    if (systemd_watchdog_s && app::mono_now_s() - last_sd_feed_s >= 0.5 * *systemd_watchdog_s) {
+      last_sd_feed_s = app::mono_now_s();
+      (void)app::sd_notify("WATCHDOG=1");
     }
-    const double now_s = dds::mono_now_s();
+    const double now_s = app::mono_now_s();
     for (const auto& item : pending) std::visit([&](const auto& sample) { apply(sample, now_s); }, item);
-    if (auto polled = driver_.poll(dds::mono_now_s(), 5); !polled && limiter_.allow("socket")) {
+    if (auto polled = driver_.poll(app::mono_now_s(), 5); !polled && limiter_.allow("socket")) {
       log_->error("Tello socket: {}", polled.error().message);
     }
     log_events();
-    publish_status(dds::mono_now_s());
+    publish_status(app::mono_now_s());
   }
-  (void)dds::sd_notify("STOPPING=1");
+  (void)app::sd_notify("STOPPING=1");
   shutdown();
   watchdog_.reset();  // stopped on purpose: no hover after the goodbye `land`
   return 0;

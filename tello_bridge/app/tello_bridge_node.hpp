@@ -18,10 +18,10 @@
 // are counted and logged).
 
 #include "flock/common/config.hpp"
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 #include "flock/common/dds/validation.hpp"
 #include "flock/tello/hover_watchdog.hpp"
 #include "flock/tello/tello_driver.hpp"
@@ -51,7 +51,7 @@ class TelloBridgeNode {
   static std::expected<std::unique_ptr<TelloBridgeNode>, std::string> create(const dds::ParticipantOptions& dds,
                                                                             const config::Preset& preset,
                                                                             TelloBridgeOptions options);
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
   /// The participant (and so every DDS callback) goes first: they use the mutex and the inbox.
   ~TelloBridgeNode();
   TelloBridgeNode(const TelloBridgeNode&) = delete;
@@ -83,7 +83,7 @@ class TelloBridgeNode {
   TelloBridgeOptions options_;
   tello::TelloDriver driver_;
   std::shared_ptr<spdlog::logger> log_;
-  dds::RateLimiter limiter_{std::chrono::milliseconds(2000)};
+  app::RateLimiter limiter_{std::chrono::milliseconds(2000)};
   dds::ValidationLimits limits_;
   std::unique_ptr<dds::RejectLog> rejects_;
   std::unique_ptr<dds::Participant> participant_;

@@ -74,9 +74,7 @@ endif()
 
 flock_add_fuzzer(fuzz_id_parsers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_id_parsers.cpp flock::tello flock::natnet flock::parse)
 if(TARGET flock_config)
-  # The mode machine is built from its source here: flock::modes lives in the DDS layer's CMake.
-  flock_add_fuzzer(fuzz_mode_machine ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mode_machine.cpp flock::config)
-  target_sources(fuzz_mode_machine PRIVATE ${PROJECT_SOURCE_DIR}/common/src/dds/mode_machine.cpp)
+  flock_add_fuzzer(fuzz_mode_machine ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_mode_machine.cpp flock::failsafe)
 endif()
 
 # Other areas may add their own fuzz targets here.

@@ -5,7 +5,7 @@
 // (only TAKEOFF leaves it); every returned transition ends in the mode the machine is in.
 // (A transition may name an intermediate from-mode: HOLD(pose) -> FLOCKING -> HOLD(leader) in one
 // update() is reported as FLOCKING -> HOLD.)
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -14,8 +14,8 @@
 
 namespace {
 
-using flock::dds::Action;
-using flock::dds::Mode;
+using flock::failsafe::Action;
+using flock::failsafe::Mode;
 
 void check(bool condition) {
   if (!condition) std::abort();
@@ -38,19 +38,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const flock::config::FailsafeParams params;
   const bool needs_leader = (data[0] & 1) != 0;
-  flock::dds::ModeMachine sut(params, needs_leader, 3.0);
+  flock::failsafe::ModeMachine sut(params, needs_leader, 3.0);
   double now_s = 0.0;
   bool pose_seen = false;
   bool leader_seen = false;
   for (std::size_t i = 1; i + 2 < size; i += 3) {
-    const flock::dds::Freshness fresh{age(data[i + 1], pose_seen), age(data[i + 2], leader_seen)};
+    const flock::failsafe::Freshness fresh{age(data[i + 1], pose_seen), age(data[i + 2], leader_seen)};
     const Mode before = sut.mode();
     const std::uint8_t op = data[i] % 8;
-    std::optional<flock::dds::Transition> t;
+    std::optional<flock::failsafe::Transition> t;
     if (op < 6) {
-      const auto mission = static_cast<flock::dds::Mission>(op);
+      const auto mission = static_cast<flock::failsafe::Mission>(op);
       t = sut.on_mission(mission, now_s, fresh);
-      if (before == Mode::kEmergency && mission != flock::dds::Mission::kTakeoff) check(sut.mode() == Mode::kEmergency);
+      if (before == Mode::kEmergency && mission != flock::failsafe::Mission::kTakeoff) check(sut.mode() == Mode::kEmergency);
     } else {
       now_s += (data[i] >> 3) * 0.02;  // 0..0.62 s
     }

@@ -1,9 +1,7 @@
 #include "flock/common/dds/cli.hpp"
 
-#include "flock/common/exit_code.hpp"
-
-#include "flock/common/dds/logging.hpp"
-#include "flock/common/number_parse.hpp"
+#include "flock/common/app/cli.hpp"
+#include "flock/common/app/logging.hpp"
 
 namespace flock::dds {
 
@@ -29,37 +27,12 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                  "Fault injection: drop this % of the DDS data messages sent (needs a UDP-only profile)")
       ->check(CLI::Range(0, 100));
   app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
-      ->check(finite_in(0.0, 1.0));
-}
-
-std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return to_int(ExitCode::kBadInput);
-  }
-  return std::nullopt;
-}
-
-CLI::Validator finite_in(double min, double max) {
-  return CLI::Validator(
-      [min, max](std::string& text) -> std::string {
-        auto v = parse::double_in(text, "", min, max);
-        return v ? std::string{} : v.error();
-      },
-      "FINITE in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      ->check(app::finite_in(0.0, 1.0));
 }
 
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,
                                                                     const std::string& node_name) {
-  if (auto lvl = set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
+  if (auto lvl = app::set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
   if (auto named = check_swarm_name(Naming{o.ros2_names, o.swarm}); !named) return std::unexpected(named.error());
   ParticipantOptions p;
   p.domain_id = o.domain_id;

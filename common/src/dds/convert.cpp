@@ -28,16 +28,16 @@ core::ReportedFlight reported_flight(const msg::UavState& s) {
   }
 }
 
-msg::Mode to_msg(Mode m) { return static_cast<msg::Mode>(static_cast<int>(m)); }
-msg::Reason to_msg(Reason r) { return static_cast<msg::Reason>(static_cast<int>(r)); }
-Mode from_msg(msg::Mode m) { return static_cast<Mode>(static_cast<int>(m)); }
-Reason from_msg(msg::Reason r) { return static_cast<Reason>(static_cast<int>(r)); }
-Mission from_msg(msg::MissionKind k) { return static_cast<Mission>(static_cast<int>(k)); }
-msg::MissionKind to_msg(Mission m) { return static_cast<msg::MissionKind>(static_cast<int>(m)); }
+msg::Mode to_msg(failsafe::Mode m) { return static_cast<msg::Mode>(static_cast<int>(m)); }
+msg::Reason to_msg(failsafe::Reason r) { return static_cast<msg::Reason>(static_cast<int>(r)); }
+failsafe::Mode from_msg(msg::Mode m) { return static_cast<failsafe::Mode>(static_cast<int>(m)); }
+failsafe::Reason from_msg(msg::Reason r) { return static_cast<failsafe::Reason>(static_cast<int>(r)); }
+failsafe::Mission from_msg(msg::MissionKind k) { return static_cast<failsafe::Mission>(static_cast<int>(k)); }
+msg::MissionKind to_msg(failsafe::Mission m) { return static_cast<msg::MissionKind>(static_cast<int>(m)); }
 
-static_assert(static_cast<int>(msg::MODE_EMERGENCY) == static_cast<int>(Mode::kEmergency));
-static_assert(static_cast<int>(msg::REASON_EMERGENCY_STOP) == static_cast<int>(Reason::kEmergencyStop));
-static_assert(static_cast<int>(msg::REASON_LINK_DEGRADED) == static_cast<int>(Reason::kLinkDegraded));
-static_assert(static_cast<int>(msg::MISSION_JOG) == static_cast<int>(Mission::kJog));
+static_assert(static_cast<int>(msg::MODE_EMERGENCY) == static_cast<int>(failsafe::Mode::kEmergency));
+static_assert(static_cast<int>(msg::REASON_EMERGENCY_STOP) == static_cast<int>(failsafe::Reason::kEmergencyStop));
+static_assert(static_cast<int>(msg::REASON_LINK_DEGRADED) == static_cast<int>(failsafe::Reason::kLinkDegraded));
+static_assert(static_cast<int>(msg::MISSION_JOG) == static_cast<int>(failsafe::Mission::kJog));
 
 }  // namespace flock::dds

@@ -1,6 +1,6 @@
 #include "flock/common/dds/mission_gate.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
 #include <fmt/format.h>
@@ -33,7 +33,7 @@ WriterGuid writer_guid(const eprosima::fastdds::dds::SampleInfo& info) {
 
 bool MissionGate::admit(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info,
                         spdlog::logger& log) {
-  const MissionVerdict v = check(m, writer_guid(info), wall_now_ns());
+  const MissionVerdict v = check(m, writer_guid(info), app::wall_now_ns());
   if (!v.reason.empty()) {
     if (v.warn) log.warn("{}", v.reason);
     else log.info("{}", v.reason);
@@ -42,7 +42,7 @@ bool MissionGate::admit(const msg::MissionCommand& m, const eprosima::fastdds::d
 }
 
 MissionVerdict MissionGate::check(const msg::MissionCommand& m, const WriterGuid& writer, std::int64_t now_wall_ns) {
-  const double ahead_s = stamp_difference_s(m.stamp_ns(), now_wall_ns);
+  const double ahead_s = app::stamp_difference_s(m.stamp_ns(), now_wall_ns);
   const bool future = ahead_s > static_cast<double>(max_future_ns_) * 1e-9;
   const auto seen = last_seq_.find(writer);
   if (m.kind() == msg::MISSION_EMERGENCY_STOP) {

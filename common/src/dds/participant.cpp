@@ -3,7 +3,7 @@
 #include "flock/common/data_dir.hpp"
 #include "flock/common/exit_code.hpp"
 
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/names.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -62,7 +62,7 @@ const char* policy_name(fdds::QosPolicyId_t id) {
 void detail::report_incompatible_qos(const std::string& topic, const char* side,
                                      const fdds::IncompatibleQosStatus& status, std::atomic<int>& counter) {
   counter += static_cast<int>(status.total_count_change);
-  make_logger("dds")->error(
+  app::make_logger("dds")->error(
       "incompatible QoS on topic '{}': this {} refused a remote endpoint on policy {} (id {}, {} so far); "
       "every node of a swarm must use the same preset and DDS profiles",
       topic, side, policy_name(status.last_policy_id), static_cast<unsigned>(status.last_policy_id),
@@ -83,7 +83,7 @@ std::string default_profiles_file() { return common::data_path("dds/flock_profil
 
 std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
     const ParticipantOptions& options) {
-  auto log = make_logger("dds");
+  auto log = app::make_logger("dds");
   const std::string file = options.profiles_file.empty() ? default_profiles_file()
                                                           : options.profiles_file;
   if (auto loaded = load_profiles_once(file); !loaded) return std::unexpected(loaded.error());
@@ -237,7 +237,7 @@ std::expected<fdds::DataReader*, DdsError> Participant::create_reader(
     if (filtered != nullptr) {
       description = filtered;
     } else {
-      make_logger("dds")->warn("content filter '{}' refused on '{}': reading the whole topic",
+      app::make_logger("dds")->warn("content filter '{}' refused on '{}': reading the whole topic",
                                *options.content_filter, topic_name);
     }
   }

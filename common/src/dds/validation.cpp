@@ -28,7 +28,7 @@ std::optional<Rejection> check_vec(const msg::Vector3& v, double limit, std::str
 }
 
 std::optional<Rejection> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, const ValidationLimits& l) {
-  const double ahead_s = stamp_difference_s(stamp_ns, now_ns);
+  const double ahead_s = app::stamp_difference_s(stamp_ns, now_ns);
   if (ahead_s > l.max_future_stamp_s) {
     return Rejection{RejectReason::kOutOfRange,
                      fmt::format("stamp {:.3f} s in the future (limit {:.3f} s)", ahead_s, l.max_future_stamp_s)};

@@ -7,9 +7,9 @@
 // information (auto_fill off in Participant), so it stays readable by other vendors; with
 // --ros2-names the renamed types have no TypeObject and the filter falls back to the plain topic.
 #include "flock/common/dds/cli.hpp"
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <CLI/CLI.hpp>
 #include <flock/msg/flock_msgsTypeObject.h>
@@ -39,9 +39,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz)->capture_default_str();
   app.add_option("--duration", duration_s)->capture_default_str();
   app.add_option("--id", id, "Key used for the ping samples")->capture_default_str();
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
-  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
-  flock::dds::install_stop_handlers(stop);  // before any thread
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
+  flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::app::install_stop_handlers(stop);  // before any thread
   registerflock_msgsTypes();  // before any participant: the SQL filter looks the types up
   auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping");
   if (!opts) return std::fprintf(stderr, "%s\n", opts.error().c_str()), 2;
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       flock::msg::VelocityCommand c;
       c.id(s.id());
       c.pose_stamp_ns(s.stamp_ns());
-      c.stamp_ns(flock::dds::wall_now_ns());
+      c.stamp_ns(flock::app::wall_now_ns());
       writer.write(c);
     };
     flock::dds::EndpointOptions eo;
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   flock::dds::ReaderCallbacks<flock::msg::VelocityCommand> cb;
   cb.on_sample = [&](const flock::msg::VelocityCommand& c, const auto&) {
     if (c.id() != id || c.mode() != flock::msg::MODE_WAITING) return;
-    const double us = static_cast<double>(flock::dds::wall_now_ns() - c.pose_stamp_ns()) * 1e-3;
+    const double us = static_cast<double>(flock::app::wall_now_ns() - c.pose_stamp_ns()) * 1e-3;
     std::lock_guard lock(m);
     rtt_us.push_back(us);
   };
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     flock::msg::MocapPose s;
     s.id(id);
     s.tracking_valid(true);
-    s.stamp_ns(flock::dds::wall_now_ns());
+    s.stamp_ns(flock::app::wall_now_ns());
     w->write(s);
     ++sent;
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));

@@ -3,7 +3,7 @@
 // mission/velocity commands into Tello SDK commands for a fake Tello and its state into
 // vehicle status. Each test runs the real binary as a child process on its own DDS domain.
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/natnet/parser.hpp"
 #include "flock/udp/udp_socket.hpp"
@@ -274,7 +274,7 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
     if (!took_off && now_s() >= next_takeoff_s) {
       // A re-sent mission is a new one: the next seq of this writer (a repeated seq is a duplicate).
       takeoff.seq(takeoff.seq() + 1);
-      takeoff.stamp_ns(dds::wall_now_ns());
+      takeoff.stamp_ns(app::wall_now_ns());
       (void)mission.write(takeoff);
       next_takeoff_s = now_s() + 1.0;
     }
@@ -328,7 +328,7 @@ TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
   msg::MissionCommand takeoff;
   takeoff.target_id(0);
   takeoff.kind(msg::MISSION_TAKEOFF);
-  takeoff.stamp_ns(dds::wall_now_ns() - 60'000'000'000LL);
+  takeoff.stamp_ns(app::wall_now_ns() - 60'000'000'000LL);
   ASSERT_TRUE(mission.write(takeoff));
   auto sut_args = std::vector<std::string>{FLOCK_TELLO_BRIDGE_EXE, "--drone", "2=127.0.0.2", "--tello-port",
                                            std::to_string(tello.port()), "--state-port", std::to_string(state_port),

@@ -1,11 +1,11 @@
 // The agent's failsafe mode machine against architecture.md "Failsafes": expected modes and times
 // come from the spec (pose lost: hover, then land after land_after_s; leader lost: hold, resume
 // when back; emergency stop latches), not from the implementation.
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 
 #include <gtest/gtest.h>
 
-namespace flock::dds {
+namespace flock::failsafe {
 namespace {
 
 constexpr double kPoseTimeout_s = 0.1;
@@ -286,4 +286,4 @@ TEST(SampleLossWindow, RestartsAndLongSilencesAreNoLoss) {
 }
 
 }  // namespace
-}  // namespace flock::dds
+}  // namespace flock::failsafe

@@ -2,7 +2,7 @@
 // signal context), a destroyed StopSignal is no longer reachable from a signal, a process whose
 // supervising parent is already gone stops at once, and the systemd notify protocol.
 
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <filesystem>
 #include <string>
 
-namespace flock::dds {
+namespace flock::app {
 namespace {
 
 TEST(RunShell, StopSignalsAreTakenByAThreadNotByAHandler) {
@@ -100,4 +100,4 @@ TEST(RunShell, SdWatchdogPeriodIsWatchdogUsecForThisProcessOnly) {
 }
 
 }  // namespace
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -3,7 +3,7 @@
 // death later); a child gets an empty signal mask although this process blocks SIGINT/SIGTERM
 // (run shell), and learns its supervisor's pid so that it stops with it.
 
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 #include "flock/swarm/supervisor.hpp"
 
 #include <gtest/gtest.h>
@@ -54,8 +54,8 @@ TEST(Supervisor, AFileThatCannotBeExecutedIsAnErrorOfStartNamingIt) {
 }
 
 TEST(Supervisor, AChildGetsAnEmptySignalMaskAndItsSupervisorsPid) {
-  dds::StopSignal stop;
-  dds::install_stop_handlers(stop);  // blocks SIGINT/SIGTERM here, as in flock-swarm
+  app::StopSignal stop;
+  app::install_stop_handlers(stop);  // blocks SIGINT/SIGTERM here, as in flock-swarm
   Folder f;
   f.executable("flock-probe", "#!/bin/sh\ngrep SigBlk /proc/self/status\necho \"parent=$FLOCK_STOP_WITH_PARENT_PID\"\n");
   std::ostringstream out;

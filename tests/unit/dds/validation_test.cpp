@@ -1,6 +1,6 @@
 // Sample validation at the DDS boundary: NaN/Inf, out-of-range values and bad ids are refused
 // with the right reason; RejectLog counts every rejection.
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/validation.hpp"
 
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ TEST(Validation, MissionTargetZeroMeansAll) {
 }
 
 TEST(Validation, RejectLogCountsEveryRejection) {
-  RejectLog sut(make_logger("test"));
+  RejectLog sut(app::make_logger("test"));
   for (int i = 0; i < 5; ++i) sut.reject("state", 3, {RejectReason::kNotFinite, "x"});
   sut.reject("state", 4, {RejectReason::kBadId, "y"});
   EXPECT_EQ(sut.total(), 6u);

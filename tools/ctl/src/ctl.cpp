@@ -4,10 +4,10 @@
 #include "flock/common/exit_code.hpp"
 
 #include "flock/common/dds/cli.hpp"
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/convert.hpp"
-#include "flock/common/dds/logging.hpp"
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/logging.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -30,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 const dds::EndpointOptions kOfferedDeadline = dds::with_deadline(0.01);
 
 std::string vec(const msg::Vector3& v) { return fmt::format("({:.3f}, {:.3f}, {:.3f})", v.x(), v.y(), v.z()); }
-std::string mode(msg::Mode m) { return std::string(dds::to_string(dds::from_msg(m))); }
+std::string mode(msg::Mode m) { return std::string(failsafe::to_string(dds::from_msg(m))); }
 
 /// Waits until the writer's matched-reader count is >= expect, or has not changed for settle_s.
 int wait_for_readers(fdds::DataWriter* w, int expect, double max_wait_s, double settle_s = 0.7) {
@@ -70,7 +70,7 @@ struct Ctx {
 int connect(Ctx& c) {
   auto o = dds::apply_common_options(c.common, "flock-ctl");
   if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
-  c.log = dds::make_logger("ctl");
+  c.log = app::make_logger("ctl");
   auto p = dds::Participant::create(*o);
   if (!p) return c.log->error("{}", p.error().message), 1;
   c.participant = std::move(*p);
@@ -78,29 +78,29 @@ int connect(Ctx& c) {
 }
 
 /// What a vehicle's state shows once it has applied `kind`; nullopt: nothing to wait for.
-std::optional<std::string> result_of(dds::Mission kind, const msg::UavState& s) {
-  const dds::Mode m = dds::from_msg(s.mode());
-  const dds::Reason r = dds::from_msg(s.reason());
+std::optional<std::string> result_of(failsafe::Mission kind, const msg::UavState& s) {
+  const failsafe::Mode m = dds::from_msg(s.mode());
+  const failsafe::Reason r = dds::from_msg(s.reason());
   switch (kind) {
-    case dds::Mission::kEmergencyStop:
-      return m == dds::Mode::kEmergency ? std::optional<std::string>{} : mode(s.mode());
-    case dds::Mission::kLand:
-      return m == dds::Mode::kLanding || m == dds::Mode::kLanded ? std::optional<std::string>{} : mode(s.mode());
-    case dds::Mission::kHold:
-    case dds::Mission::kJog:
-      return m == dds::Mode::kHold ? std::optional<std::string>{} : mode(s.mode());
-    case dds::Mission::kStart:
+    case failsafe::Mission::kEmergencyStop:
+      return m == failsafe::Mode::kEmergency ? std::optional<std::string>{} : mode(s.mode());
+    case failsafe::Mission::kLand:
+      return m == failsafe::Mode::kLanding || m == failsafe::Mode::kLanded ? std::optional<std::string>{} : mode(s.mode());
+    case failsafe::Mission::kHold:
+    case failsafe::Mission::kJog:
+      return m == failsafe::Mode::kHold ? std::optional<std::string>{} : mode(s.mode());
+    case failsafe::Mission::kStart:
       // Started, possibly held by a failsafe (leader or own pose lost), which the mode machine owns.
-      if (m == dds::Mode::kFlocking || (m == dds::Mode::kHold && (r == dds::Reason::kLeaderLost || r == dds::Reason::kPoseLost))) {
+      if (m == failsafe::Mode::kFlocking || (m == failsafe::Mode::kHold && (r == failsafe::Reason::kLeaderLost || r == failsafe::Reason::kPoseLost))) {
         return std::nullopt;
       }
       return mode(s.mode());
-    case dds::Mission::kTakeoff: return std::nullopt;
+    case failsafe::Mission::kTakeoff: return std::nullopt;
   }
   return std::nullopt;
 }
 
-int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Vec3& jog_v, double jog_s) {
+int send_mission(Ctx& c, failsafe::Mission kind, const MissionArgs& a, const core::Vec3& jog_v, double jog_s) {
   if (int rc = connect(c)) return rc;
   std::mutex states_mutex;
   std::map<std::uint32_t, msg::UavState> states;
@@ -121,17 +121,17 @@ int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Ve
   m.seq(1);  // the first (and only) sample of this writer
   m.jog_velocity_enu_mps(dds::to_msg(jog_v));
   m.jog_duration_s(jog_s);
-  const std::int64_t sent_ns = dds::wall_now_ns();
+  const std::int64_t sent_ns = app::wall_now_ns();
   m.stamp_ns(sent_ns + offset_ns);
   if (!w->write(m)) return c.log->error("write failed"), 1;
   const bool acked = w->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0)) ==
                      ReturnCode_t::RETCODE_OK;
-  const std::string name = std::string(dds::to_string(kind));
+  const std::string name = std::string(failsafe::to_string(kind));
   std::printf("%s sent to %s at wall %.6f s; %d reader(s) matched, %s\n", name.c_str(),
               a.id == 0 ? "all" : fmt::format("vehicle {}", a.id).c_str(), static_cast<double>(sent_ns) * 1e-9, readers,
               acked ? "all acknowledged" : "NOT all acknowledged within 3 s");
   std::fflush(stdout);
-  if (kind == dds::Mission::kTakeoff) return acked ? 0 : 1;
+  if (kind == failsafe::Mission::kTakeoff) return acked ? 0 : 1;
 
   // Acknowledged is not obeyed: wait until every targeted vehicle's state shows the result.
   auto pending = [&] {
@@ -175,8 +175,8 @@ int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Ve
 
 template <class Msg>
 int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, double duration_s) {
-  dds::StopSignal stop;  // before the participant: its callbacks use these locals
-  dds::install_stop_handlers(stop);
+  app::StopSignal stop;  // before the participant: its callbacks use these locals
+  app::install_stop_handlers(stop);
   std::mutex m;
   int seen = 0;
   if (int rc = connect(c)) return rc;
@@ -213,7 +213,7 @@ int status(Ctx& c, double wait_s) {
     std::string n;
     for (auto x : s.neighbour_ids()) n += (n.empty() ? "" : ",") + std::to_string(x);
     std::printf("%-4u %-8s %-10s %-14s %-28s %-24s %-8u %-8u %s\n", id, s.role() == msg::ROLE_LEADER ? "leader" : "follower",
-                mode(s.mode()).c_str(), std::string(dds::to_string(dds::from_msg(s.reason()))).c_str(),
+                mode(s.mode()).c_str(), std::string(failsafe::to_string(dds::from_msg(s.reason()))).c_str(),
                 vec(s.position_enu_m()).c_str(), vec(s.velocity_enu_mps()).c_str(), s.deadline_misses(),
                 s.samples_rejected(), n.c_str());
   }
@@ -243,7 +243,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
     for (int i = 0; i < count; ++i) {
       msg::MocapPose p;
       p.id(sample_id);
-      p.stamp_ns(dds::wall_now_ns());
+      p.stamp_ns(app::wall_now_ns());
       p.position_enu_m(bad_vec(value));
       msg::Quaternion q;
       q.w(1.0);
@@ -261,7 +261,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
       s.id(sample_id);
       s.role(msg::ROLE_FOLLOWER);
       s.mode(msg::MODE_FLOCKING);
-      s.stamp_ns(dds::wall_now_ns());
+      s.stamp_ns(app::wall_now_ns());
       s.position_enu_m(bad_vec(kind == "duplicate-id" ? 0.0 : value));
       sent += w->write(s) ? 1 : 0;
       std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
@@ -273,7 +273,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
     for (int i = 0; i < count; ++i) {
       msg::VelocityCommand v;
       v.id(sample_id);
-      v.stamp_ns(dds::wall_now_ns());
+      v.stamp_ns(app::wall_now_ns());
       v.velocity_enu_mps(bad_vec(value));
       // "mode": a mode no IDL value has; "emergency": motors off, as an e-stopped agent sends.
       v.mode(kind == "mode" ? static_cast<msg::Mode>(17) : kind == "emergency" ? msg::MODE_EMERGENCY : msg::MODE_FLOCKING);
@@ -299,15 +299,15 @@ int run_ctl(int argc, char** argv) {
   app.fallthrough();  // common flags may follow the subcommand
   MissionArgs margs;
   std::uint32_t& id = margs.id;
-  std::map<std::string, dds::Mission> missions{{"takeoff", dds::Mission::kTakeoff},
-                                               {"start", dds::Mission::kStart},
-                                               {"hold", dds::Mission::kHold},
-                                               {"land", dds::Mission::kLand},
-                                               {"estop", dds::Mission::kEmergencyStop}};
+  std::map<std::string, failsafe::Mission> missions{{"takeoff", failsafe::Mission::kTakeoff},
+                                               {"start", failsafe::Mission::kStart},
+                                               {"hold", failsafe::Mission::kHold},
+                                               {"land", failsafe::Mission::kLand},
+                                               {"estop", failsafe::Mission::kEmergencyStop}};
   std::map<std::string, CLI::App*> mission_cmds;
   for (const auto& [name, kind] : missions) {
     auto* sub = app.add_subcommand(name, name == "estop" ? "EMERGENCY_STOP: every targeted vehicle stops, motors off"
-                                                         : std::string(dds::to_string(kind)) + " mission command");
+                                                         : std::string(failsafe::to_string(kind)) + " mission command");
     sub->add_option("--id", id, "Target vehicle (0 = all)")->capture_default_str();
     mission_cmds[name] = sub;
   }
@@ -366,7 +366,7 @@ int run_ctl(int argc, char** argv) {
       "config", "Print preset values as the processes resolve them (--preset, --scenario; for scripts), no DDS");
   config_cmd->add_option("--get", config_keys, "section.key, e.g. failsafe.pose_timeout_s (repeatable: one per line)")
       ->required();
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
 
   if (*config_cmd) {
     auto preset = config::load_preset(c.common.preset, c.common.scenario);
@@ -379,7 +379,7 @@ int run_ctl(int argc, char** argv) {
     return to_int(ExitCode::kOk);
   }
 
-  if (*jog) return send_mission(c, dds::Mission::kJog, margs, core::Vec3(vx, vy, vz), jog_s);
+  if (*jog) return send_mission(c, failsafe::Mission::kJog, margs, core::Vec3(vx, vy, vz), jog_s);
   for (const auto& [name, kind] : missions) {
     if (*mission_cmds[name]) return send_mission(c, kind, margs, core::Vec3::Zero(), 0.0);
   }
@@ -406,7 +406,7 @@ int run_ctl(int argc, char** argv) {
     }
     if (topic == "mission_command") {
       return echo<msg::MissionCommand>(c, [](const msg::MissionCommand& s) {
-        return fmt::format("mission target {} {} seq {}", s.target_id(), dds::to_string(dds::from_msg(s.kind())), s.seq());
+        return fmt::format("mission target {} {} seq {}", s.target_id(), failsafe::to_string(dds::from_msg(s.kind())), s.seq());
       }, count, duration_s);
     }
     if (topic == "metrics") {

@@ -9,14 +9,14 @@ int main(int argc, char** argv) {
   flock::dds::add_common_options(app, o.common);
   app.add_option("--vehicles", o.vehicles, "Vehicles, leader included")->capture_default_str()->check(CLI::Range(2, 200));
   app.add_option("--duration", o.duration_s, "Seconds of flight after START")
-      ->capture_default_str()->check(flock::dds::finite_in(0.1, 86400.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.1, 86400.0));
   app.add_option("--out", o.out_dir, "Run folder")->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the start positions")->capture_default_str();
   app.add_option("--controller", o.controller, "mrf or vasarhelyi (default: the preset's)");
   app.add_option("--pose-rate-hz", o.pose_rate_hz, "Sim pose rate (0: one per control period)")
-      ->check(flock::dds::finite_in(0.0, 1000.0));
+      ->check(flock::app::finite_in(0.0, 1000.0));
   app.add_option("--start-timeout-s", o.start_timeout_s, "Wait this long for every vehicle before START")
-      ->capture_default_str()->check(flock::dds::finite_in(0.1, 600.0));
+      ->capture_default_str()->check(flock::app::finite_in(0.1, 600.0));
   app.add_option("--bin-dir", o.bin_dir, "Where flock-sim/-leader/-agent live (default: next to flock-swarm)");
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
@@ -24,9 +24,9 @@ int main(int argc, char** argv) {
   app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
-  if (auto rc = flock::dds::parse_command_line(app, argc, argv)) return *rc;
-  flock::dds::StopSignal stop;  // before the node: it outlives the node's callbacks
-  flock::dds::install_stop_handlers(stop);  // before any thread
+  if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
+  flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
+  flock::app::install_stop_handlers(stop);  // before any thread
   o.plot = !no_plot;
   return flock::swarm::run_swarm(o, stop);
 }

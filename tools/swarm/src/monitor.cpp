@@ -1,6 +1,6 @@
 #include "flock/swarm/monitor.hpp"
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/convert.hpp"
 
 #include <flock/core/lost_vehicles.hpp>
@@ -22,7 +22,7 @@ double percentile(std::vector<double> v, double q) {
 Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
     : preset_(preset),
       recorder_(std::move(info)),
-      log_(dds::make_logger("monitor")),
+      log_(app::make_logger("monitor")),
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
 Monitor::~Monitor() { participant_.reset(); }
@@ -43,7 +43,7 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
       raw->rejects_->reject("state", s.id(), *bad);
       return;
     }
-    const double now = dds::mono_now_s();
+    const double now = app::mono_now_s();
     std::lock_guard lock(raw->mutex_);
     auto it = raw->seen_.find(s.id());
     if (it != raw->seen_.end() && it->second.writer != info.publication_handle &&
@@ -65,7 +65,7 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
     if (dds::validate(p, raw->limits_) || !p.tracking_valid()) return;  // the vehicle's agent counts it
     const core::Vec3 v = p.velocity_valid() ? dds::to_vec(p.velocity_enu_mps()) : core::Vec3::Zero();
     std::lock_guard lock(raw->mutex_);
-    raw->posed_[p.id()] = Posed{dds::to_vec(p.position_enu_m()), v, dds::mono_now_s()};
+    raw->posed_[p.id()] = Posed{dds::to_vec(p.position_enu_m()), v, app::mono_now_s()};
   };
   if (auto r = self->participant_->make_reader<msg::MocapPose>(pose_cb); !r) return std::unexpected(r.error());
   dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
@@ -87,13 +87,13 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
   return self;
 }
 
-bool Monitor::send_mission(dds::Mission mission, std::uint32_t target_id) {
+bool Monitor::send_mission(failsafe::Mission mission, std::uint32_t target_id) {
   msg::MissionCommand m;
   m.target_id(target_id);
   m.kind(dds::to_msg(mission));
-  m.stamp_ns(dds::wall_now_ns());
+  m.stamp_ns(app::wall_now_ns());
   m.seq(++mission_seq_);
-  log_->info("mission {} to {}", dds::to_string(mission), target_id == 0 ? std::string("all") : std::to_string(target_id));
+  log_->info("mission {} to {}", failsafe::to_string(mission), target_id == 0 ? std::string("all") : std::to_string(target_id));
   return mission_writer_.write(m);
 }
 
@@ -113,7 +113,7 @@ void Monitor::sample(double t_s, double now_s) {
       if (now_s - s.rx_s > current_s) continue;
       common::RecordedVehicle v;
       v.state = dds::to_core(s.state, false);
-      v.mode = std::string(dds::to_string(dds::from_msg(s.state.mode())));
+      v.mode = std::string(failsafe::to_string(dds::from_msg(s.state.mode())));
       for (auto n : s.state.neighbour_ids()) v.neighbour_ids.push_back(static_cast<int>(n));
       frame.push_back(std::move(v));
     }
@@ -135,7 +135,7 @@ void Monitor::sample(double t_s, double now_s) {
   recorder_.record(t_s, frame);
   const auto& m = recorder_.last_metrics();
   msg::SwarmMetrics out;
-  out.stamp_ns(dds::wall_now_ns());
+  out.stamp_ns(app::wall_now_ns());
   out.t_s(t_s);
   out.vehicles(static_cast<std::uint32_t>(frame.size()));
   out.order(m.order);
@@ -163,7 +163,7 @@ Progress Monitor::progress(double now_s) const {
         ++p.modes["LOST"];
         continue;
       }
-      ++p.modes[std::string(dds::to_string(dds::from_msg(s.state.mode())))];
+      ++p.modes[std::string(failsafe::to_string(dds::from_msg(s.state.mode())))];
       ++p.vehicles;
     }
   }

@@ -1,6 +1,6 @@
 #include "flock/swarm/supervisor.hpp"
 
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <signal.h>
 #include <spawn.h>
@@ -42,7 +42,7 @@ bool Supervisor::start(const ChildSpec& spec) {
   // The child stops with this process (run_shell.hpp): PR_SET_PDEATHSIG cannot be set through
   // posix_spawn, so the child sets it itself on this variable.
   std::vector<std::string> env_s;
-  const std::string stop_with = std::string(dds::kStopWithParentEnv) + "=";
+  const std::string stop_with = std::string(app::kStopWithParentEnv) + "=";
   for (char** e = environ; *e != nullptr; ++e) {
     if (std::string_view(*e).starts_with(stop_with)) continue;
     env_s.emplace_back(*e);

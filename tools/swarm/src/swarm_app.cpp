@@ -1,8 +1,8 @@
 #include "flock/swarm/swarm_app.hpp"
 
-#include "flock/common/dds/clock.hpp"
-#include "flock/common/dds/logging.hpp"
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/clock.hpp"
+#include "flock/common/app/logging.hpp"
+#include "flock/common/app/status_file.hpp"
 #include "flock/common/json.hpp"
 #include "flock/common/number_parse.hpp"
 #include "flock/swarm/monitor.hpp"
@@ -103,12 +103,12 @@ std::expected<Fault, std::string> parse_fault(const std::string& text) {
   return f;
 }
 
-int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
+int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   auto dds_opts = dds::apply_common_options(o.common, "flock-swarm");
   if (!dds_opts) return std::fprintf(stderr, "%s\n", dds_opts.error().c_str()), 2;
   dds_opts->drop_data_percent = 0;  // injected faults are for the vehicles; the monitor measures them
   dds_opts->state_delay_s = 0.0;
-  auto log = dds::make_logger("swarm");
+  auto log = app::make_logger("swarm");
   auto preset = config::load_preset(o.common.preset, o.common.scenario);
   if (!preset) return log->error("{}", preset.error().message), 2;
   std::vector<Fault> faults;
@@ -164,28 +164,28 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   }
 
   // Wait for every vehicle, then START.
-  const double wait0 = dds::mono_now_s();
-  while (!stop.stopped() && (*monitor)->vehicles_alive(dds::mono_now_s()) < o.vehicles) {
-    if (dds::mono_now_s() - wait0 > o.start_timeout_s) {
-      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", (*monitor)->vehicles_alive(dds::mono_now_s()),
+  const double wait0 = app::mono_now_s();
+  while (!stop.stopped() && (*monitor)->vehicles_alive(app::mono_now_s()) < o.vehicles) {
+    if (app::mono_now_s() - wait0 > o.start_timeout_s) {
+      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", (*monitor)->vehicles_alive(app::mono_now_s()),
                 o.vehicles, o.start_timeout_s);
       break;
     }
     sup.reap();
     stop.wait_for(std::chrono::milliseconds(100));
   }
-  log->info("{} vehicles up after {:.1f} s: START", (*monitor)->vehicles_alive(dds::mono_now_s()),
-            dds::mono_now_s() - wait0);
-  (*monitor)->send_mission(dds::Mission::kStart);
-  const double start_s = dds::mono_now_s();
-  const double start_wall_s = static_cast<double>(dds::wall_now_ns()) * 1e-9;
+  log->info("{} vehicles up after {:.1f} s: START", (*monitor)->vehicles_alive(app::mono_now_s()),
+            app::mono_now_s() - wait0);
+  (*monitor)->send_mission(failsafe::Mission::kStart);
+  const double start_s = app::mono_now_s();
+  const double start_wall_s = static_cast<double>(app::wall_now_ns()) * 1e-9;
 
   const double dt = preset->mrf.period_s;
   double next_sample = start_s;
   double next_print = start_s;
   bool limiter_csv = true;
   while (!stop.stopped()) {
-    const double now = dds::mono_now_s();
+    const double now = app::mono_now_s();
     const double t = now - start_s;
     if (t >= o.duration_s) break;
     if (now >= next_sample) {
@@ -214,7 +214,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
       std::fflush(stdout);
       next_print += 1.0;
     }
-    stop.wait_for(std::chrono::duration<double>(std::max(0.0, std::min(next_sample, next_print) - dds::mono_now_s())));
+    stop.wait_for(std::chrono::duration<double>(std::max(0.0, std::min(next_sample, next_print) - app::mono_now_s())));
   }
   const bool interrupted = stop.stopped();
   if (interrupted) log->warn("interrupted: writing what was recorded and stopping every process");

@@ -23,12 +23,12 @@
 
 #include <flock/common/flight_setup.hpp>
 #include <flock/core/guidance.hpp>
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/run_shell.hpp"
+#include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
@@ -66,7 +66,7 @@ class VehicleNode {
                                                                            std::unique_ptr<core::Guidance> guidance);
   ~VehicleNode();
   /// Runs until `stop`; returns the process exit code.
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
 
  private:
   struct Other {
@@ -100,8 +100,8 @@ class VehicleNode {
   Outgoing outgoing_locked(const core::Vec3& velocity_cmd, const core::Vec3& input,
                            const std::vector<int>& neighbours, bool pose_triggered);
   void publish(std::optional<Outgoing> out);
-  void log_transition(const dds::Transition& t, double now_s);
-  dds::Freshness freshness(double now_s) const;
+  void log_transition(const failsafe::Transition& t, double now_s);
+  failsafe::Freshness freshness(double now_s) const;
   /// False while another writer of our id was heard within the last second (during run()).
   bool commanding_locked(double now_s) const;
   void write_status();
@@ -113,10 +113,10 @@ class VehicleNode {
   std::shared_ptr<spdlog::logger> log_;
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;
-  dds::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
-  dds::StatusFile status_;
-  dds::ModeMachine machine_;
-  dds::SampleLossWindow state_loss_;  ///< the other vehicles' state samples lost (link health)
+  app::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
+  app::StatusFile status_;
+  failsafe::ModeMachine machine_;
+  failsafe::SampleLossWindow state_loss_;  ///< the other vehicles' state samples lost (link health)
   double state_loss_max_ = 0.0;        ///< the highest loss fraction seen, for the status file
   const double dt_s_;
   const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
@@ -155,7 +155,7 @@ class VehicleNode {
   bool running_ = false;
   double t0_wall_s_ = 0.0;
   double pose_rx_wall_s_ = 0.0;
-  std::atomic<dds::StopSignal*> wake_{nullptr};
+  std::atomic<app::StopSignal*> wake_{nullptr};
 
   std::unique_ptr<dds::Participant> participant_;
   dds::Writer<msg::UavState> state_writer_;

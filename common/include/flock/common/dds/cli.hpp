@@ -3,6 +3,7 @@
 // --ros2-names, --log-level, --preset) and the start-up that goes with them. A --config file holds the same
 // flags as "name = value" lines (CLI11 INI/TOML); flags given on the command line override it.
 
+#include "flock/common/app/cli.hpp"
 #include "flock/common/dds/participant.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,15 +28,6 @@ struct CommonOptions {
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
-
-/// Parses the command line. --help (and --help-all) prints and gives 0; a bad flag prints CLI11's
-/// message naming it and gives 2 (ExitCode::kBadInput, common/exit_code.hpp), not CLI11's own
-/// codes. nullopt: parsed, go on.
-std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
-
-/// A CLI11 check for a real-valued flag: its text must be a finite number in [min, max]
-/// (flock::parse::double_in; CLI11's own Range lets "nan" through).
-CLI::Validator finite_in(double min, double max);
 
 /// Applies the log level; returns the participant options for `node_name`.
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& options,

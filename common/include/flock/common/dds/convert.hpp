@@ -2,7 +2,7 @@
 // Conversions between the IDL samples and core's plain types, done once at the node boundary so
 // that core never sees a DDS type. Mode/reason enums map one to one.
 
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 
 #include <flock/core/lost_vehicles.hpp>
 #include <flock/core/types.hpp>
@@ -24,11 +24,11 @@ core::VehicleState to_core(const msg::UavState& s, bool planar);
 /// The state's mode and reason as the neighbour safety rules of core see them.
 core::ReportedFlight reported_flight(const msg::UavState& s);
 
-msg::Mode to_msg(Mode m);
-msg::Reason to_msg(Reason r);
-Mode from_msg(msg::Mode m);
-Reason from_msg(msg::Reason r);
-Mission from_msg(msg::MissionKind k);
-msg::MissionKind to_msg(Mission m);
+msg::Mode to_msg(failsafe::Mode m);
+msg::Reason to_msg(failsafe::Reason r);
+failsafe::Mode from_msg(msg::Mode m);
+failsafe::Reason from_msg(msg::Reason r);
+failsafe::Mission from_msg(msg::MissionKind k);
+msg::MissionKind to_msg(failsafe::Mission m);
 
 }  // namespace flock::dds

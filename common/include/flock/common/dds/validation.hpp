@@ -6,7 +6,7 @@
 // Mission stamps are MissionGate's business (an EMERGENCY_STOP is obeyed whatever its stamp). RejectLog counts every rejection and logs each distinct
 // (topic, reason, id) once, with the offending detail.
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 
 #include <flock/msg/flock_msgs.h>
 
@@ -44,11 +44,11 @@ struct Rejection {
 };
 
 std::optional<Rejection> validate(const msg::MocapPose& s, const ValidationLimits& limits,
-                                  std::int64_t now_wall_ns = wall_now_ns());
+                                  std::int64_t now_wall_ns = app::wall_now_ns());
 std::optional<Rejection> validate(const msg::UavState& s, const ValidationLimits& limits,
-                                  std::int64_t now_wall_ns = wall_now_ns());
+                                  std::int64_t now_wall_ns = app::wall_now_ns());
 std::optional<Rejection> validate(const msg::VelocityCommand& s, const ValidationLimits& limits,
-                                  std::int64_t now_wall_ns = wall_now_ns());
+                                  std::int64_t now_wall_ns = app::wall_now_ns());
 std::optional<Rejection> validate(const msg::MissionCommand& s, const ValidationLimits& limits);
 
 class RejectLog {

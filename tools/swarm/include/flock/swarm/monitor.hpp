@@ -10,12 +10,12 @@
 // current and above core::kLandedAltitude_m is recorded from its pose, with mode LOST, so that
 // d_min and the unsafe count cover every vehicle still flying.
 
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
-#include <flock/common/dds/mode_machine.hpp>
+#include <flock/common/failsafe/mode_machine.hpp>
 #include <flock/common/run_recorder.hpp>
 
 #include <expected>
@@ -42,7 +42,7 @@ class Monitor {
                                                                        common::RunInfo info);
   ~Monitor();
 
-  bool send_mission(dds::Mission mission, std::uint32_t target_id = 0);
+  bool send_mission(failsafe::Mission mission, std::uint32_t target_id = 0);
   /// Vehicles whose state arrived within the last second.
   int vehicles_alive(double now_s) const;
   /// Records one frame at scenario time t_s: vehicles whose state is at most two deadlines (6·Δt)

@@ -11,7 +11,7 @@
 // --force, which first deletes that run's files.
 
 #include "flock/common/dds/cli.hpp"
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <string>
 #include <vector>
@@ -45,6 +45,6 @@ struct SwarmOptions {
 /// Parses "T:ACTION:ID".
 std::expected<Fault, std::string> parse_fault(const std::string& text);
 
-int run_swarm(const SwarmOptions& options, dds::StopSignal& stop);
+int run_swarm(const SwarmOptions& options, app::StopSignal& stop);
 
 }  // namespace flock::swarm

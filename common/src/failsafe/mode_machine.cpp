@@ -1,6 +1,6 @@
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 
-namespace flock::dds {
+namespace flock::failsafe {
 
 std::string_view to_string(Mode m) {
   switch (m) {
@@ -210,4 +210,4 @@ std::optional<Transition> ModeMachine::update(double now_s, const Freshness& fre
   return std::nullopt;
 }
 
-}  // namespace flock::dds
+}  // namespace flock::failsafe

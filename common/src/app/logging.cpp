@@ -1,8 +1,8 @@
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 
 #include <spdlog/sinks/stdout_sinks.h>
 
-namespace flock::dds {
+namespace flock::app {
 
 std::expected<void, std::string> set_log_level(std::string_view level) {
   const auto parsed = spdlog::level::from_str(std::string(level));
@@ -34,4 +34,4 @@ bool RateLimiter::allow(const std::string& key) {
   return true;
 }
 
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -18,7 +18,7 @@
 #include <optional>
 #include <string_view>
 
-namespace flock::dds {
+namespace flock::app {
 
 class StopSignal {
  public:
@@ -54,4 +54,4 @@ std::optional<double> sd_watchdog_period_s();
 /// The environment variable naming the supervising parent's pid (see the contract above).
 inline constexpr const char* kStopWithParentEnv = "FLOCK_STOP_WITH_PARENT_PID";
 
-}  // namespace flock::dds
+}  // namespace flock::app

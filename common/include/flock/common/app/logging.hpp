@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-namespace flock::dds {
+namespace flock::app {
 
 /// Sets the global level ("trace", "debug", "info", "warn", "error", "off"); refuses unknown names.
 std::expected<void, std::string> set_log_level(std::string_view level);
@@ -32,4 +32,4 @@ class RateLimiter {
   std::map<std::string, std::chrono::steady_clock::time_point> last_;
 };
 
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -1,4 +1,4 @@
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/status_file.hpp"
 
 #include "flock/common/json.hpp"
 
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
-namespace flock::dds {
+namespace flock::app {
 
 void StatusFile::set(const std::string& key, double value) {
   std::lock_guard lock(mutex_);
@@ -46,4 +46,4 @@ bool StatusFile::write() const {
   return std::rename(tmp.c_str(), path_.c_str()) == 0;
 }
 
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <cstdint>
 
-namespace flock::dds {
+namespace flock::app {
 
 inline std::int64_t wall_now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -24,4 +24,4 @@ inline double mono_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -1,4 +1,4 @@
-#include "flock/common/dds/run_shell.hpp"
+#include "flock/common/app/run_shell.hpp"
 
 #include <pthread.h>
 #include <signal.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-namespace flock::dds {
+namespace flock::app {
 namespace {
 
 std::mutex g_mutex;
@@ -112,4 +112,4 @@ void install_stop_handlers(StopSignal& signal) {
   }
 }
 
-}  // namespace flock::dds
+}  // namespace flock::app

@@ -19,7 +19,7 @@
 #include <optional>
 #include <string_view>
 
-namespace flock::dds {
+namespace flock::failsafe {
 
 enum class Mode { kWaiting, kFlocking, kHold, kLanding, kLanded, kEmergency };
 enum class Reason { kNone, kOperator, kLeaderLost, kPoseLost, kEmergencyStop, kLinkDegraded };
@@ -114,4 +114,4 @@ class ModeMachine {
   Reason resume_reason_ = Reason::kNone;
 };
 
-}  // namespace flock::dds
+}  // namespace flock::failsafe

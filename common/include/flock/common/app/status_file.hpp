@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace flock::dds {
+namespace flock::app {
 
 class StatusFile {
  public:
@@ -29,4 +29,4 @@ class StatusFile {
 };
 
 
-}  // namespace flock::dds
+}  // namespace flock::app
