@@ -40,7 +40,7 @@ int vehicle_main(int argc, char** argv, core::Role role) {
       common, leader ? std::string("flock-leader") : "flock-agent-" + std::to_string(options.id));
   if (!participant) return std::fprintf(stderr, "%s\n", participant.error().c_str()), to_int(ExitCode::kBadInput);
   auto log = app::make_logger(std::string(node_name(role)) + "." + std::to_string(options.id));
-  auto preset = config::load_preset(common.preset, common.scenario);
+  auto preset = dds::load_preset(common);
   if (!preset) return log->error("{}", preset.error().message), to_int(ExitCode::kBadInput);
   auto guidance = leader ? config::make_leader_guidance(*preset) : config::make_follower_guidance(*preset, controller);
   if (!guidance) return log->error("{}", guidance.error()), to_int(ExitCode::kBadInput);

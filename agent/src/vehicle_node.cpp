@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 namespace flock::agent {
@@ -18,6 +19,8 @@ namespace {
 double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 /// A second writer of our own id silences our velocity commands until it has been quiet this long.
 constexpr double kDuplicateHoldoffS = 1.0;
+/// A figure of the status file that was not measured: null in its JSON.
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance)
@@ -471,7 +474,7 @@ void VehicleNode::write_status() {
   status_.set("steps", static_cast<double>(steps_));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
-  status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(-1.0));
+  status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(kNotMeasured));
   status_.set("state_loss_fraction_max", state_loss_max_);
   for (auto r : {dds::RejectReason::kNotFinite, dds::RejectReason::kOutOfRange, dds::RejectReason::kBadId,
                  dds::RejectReason::kDuplicateId}) {
@@ -483,7 +486,7 @@ void VehicleNode::write_status() {
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
   auto median = [](std::vector<double> v) {
-    if (v.empty()) return -1.0;
+    if (v.empty()) return kNotMeasured;
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     return v[v.size() / 2];
   };

@@ -235,6 +235,7 @@ std::map<std::string, Binding, std::less<>> bindings(Preset& p, std::string& way
       {"scenario.vehicles", integer(sc.vehicles)},
       {"scenario.duration_s", real(sc.duration_s)},
       {"scenario.init_box_m", real(sc.init_box_m)},
+      {"scenario.init_box_scaling", choice(sc.init_box_fixed, "grow", "fixed")},
       {"scenario.init_min_spacing_m", real(sc.init_min_spacing_m)},
       {"scenario.altitude_m", real(sc.altitude_m)},
       {"path.kind", text(pa.kind)},

@@ -2,6 +2,8 @@
 
 #include "flock/core/controller_factory.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace flock::config {
@@ -32,10 +34,17 @@ std::expected<std::unique_ptr<core::Guidance>, std::string> make_leader_guidance
   return core::make_leader_guidance(preset.scenario.path, p);
 }
 
+double start_box_m(const ScenarioParams& sc) {
+  if (sc.init_box_fixed) return sc.init_box_m;
+  const double fits_m = sc.init_min_spacing_m * (1.5 * std::sqrt(static_cast<double>(sc.vehicles)) - 1.0);
+  return std::max(sc.init_box_m, fits_m);
+}
+
 std::expected<std::vector<core::Vec3>, std::string> start_positions(const Preset& preset, unsigned seed) {
   const auto& sc = preset.scenario;
+  const double box_m = start_box_m(sc);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-0.5 * sc.init_box_m, 0.5 * sc.init_box_m);
+  std::uniform_real_distribution<double> coord(-0.5 * box_m, 0.5 * box_m);
   std::vector<core::Vec3> pos{core::Vec3(sc.path.start_m.x(), sc.path.start_m.y(), sc.altitude_m)};
   constexpr int kTries = 100000;
   for (int i = 1; i < sc.vehicles; ++i) {
@@ -50,7 +59,8 @@ std::expected<std::vector<core::Vec3>, std::string> start_positions(const Preset
     if (!placed)
       return std::unexpected("cannot place " + std::to_string(sc.vehicles) + " vehicles " +
                              std::to_string(sc.init_min_spacing_m) + " m apart in a " +
-                             std::to_string(sc.init_box_m) + " m box; enlarge scenario.init_box_m");
+                             std::to_string(box_m) + " m box; enlarge scenario.init_box_m or set "
+                             "scenario.init_box_scaling = grow");
   }
   return pos;
 }

@@ -276,7 +276,7 @@ std::string summary_to_json(const RunSummary& s) {
   j["effort_mean_mps2"] = json_number(s.effort_mean_mps2);
   j["effort_std_mps2"] = json_number(s.effort_std_mps2);
   j["path_length_mean_m"] = json_number(s.path_length_mean_m);
-  j["step_time_us_median"] = s.step_time_us_median >= 0 ? json_number(s.step_time_us_median) : Json(nullptr);
+  j["step_time_us_median"] = json_number(s.step_time_us_median);
   for (const auto& [k, v] : s.extras) j[k] = json_number(v);
   j["interrupted"] = s.interrupted;
   return json_text(j);
@@ -303,7 +303,7 @@ std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir
   RunSummary s = summarize();
   s.extras = extras;
   s.interrupted = interrupted;
-  if (step_times_us_.empty()) s.step_time_us_median = -1;  // no timing recorded: null
+  if (step_times_us_.empty()) s.step_time_us_median = RunSummary::kNotMeasured;
   if (auto w = write_file_atomically((fs::path(dir) / "summary.json").string(), summary_to_json(s)); !w) {
     return std::unexpected(w.error());
   }

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   }
   auto dds = flock::dds::apply_common_options(common, "flock-sim");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
-  auto preset = flock::config::load_preset(common.preset, common.scenario);
+  auto preset = flock::dds::load_preset(common);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);
   if (lab.enabled) {
     auto lab_node = flock::simnode::LabNode::create(*preset, options.vehicles, options.seed, options.physics_period_s,

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   }
   auto dds = flock::dds::apply_common_options(common, "flock-tello-bridge");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
-  auto preset = flock::config::load_preset(common.preset, common.scenario);
+  auto preset = flock::dds::load_preset(common);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);
   if (app.count("--hover-after-s") == 0) link.hover_after_s = preset->failsafe.command_timeout_s;
   if (!(link.land_after_s > link.hover_after_s))

@@ -1,3 +1,5 @@
+#include <flock/common/config.hpp>
+
 #include "flock/common/dds/cli.hpp"
 
 #include "flock/common/app/cli.hpp"
@@ -23,11 +25,21 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--scenario", o.scenario,
                  "Scenario name or .conf path (config/scenarios) on top of the preset, as flock-experiment's "
                  "--scenario (default: the preset's own scenario and path)");
+  app.add_option("--set", o.sets,
+                 "Override a preset key, section.key=value (repeatable; applied after --preset and --scenario; "
+                 "every process of one swarm needs the same)");
   app.add_option("--dds-drop-data-percent", o.drop_data_percent,
                  "Fault injection: drop this % of the DDS data messages sent (needs a UDP-only profile)")
       ->check(CLI::Range(0, 100));
   app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
       ->check(app::finite_in(0.0, 1.0));
+}
+
+std::expected<config::Preset, config::ConfigError> load_preset(const CommonOptions& o) {
+  config::ConfigTable overrides;
+  for (const auto& s : o.sets)
+    if (auto ok = config::add_override(overrides, s); !ok) return std::unexpected(ok.error());
+  return config::load_preset(o.preset, o.scenario, overrides);
 }
 
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,

@@ -93,8 +93,34 @@ TEST(Experiment, StartPositionsKeepTheMinimumSpacing) {
   for (std::size_t i = 0; i < pos.size(); ++i)
     for (std::size_t j = i + 1; j < pos.size(); ++j)
       EXPECT_GE((pos[i] - pos[j]).norm(), preset.scenario.init_min_spacing_m);
+  // A fixed box too small for them is an error; a growing one (the default) widens to fit.
   preset.scenario.init_box_m = 0.5;
+  preset.scenario.init_box_fixed = true;
   EXPECT_FALSE(config::start_positions(preset, 11).has_value());
+  preset.scenario.init_box_fixed = false;
+  EXPECT_TRUE(config::start_positions(preset, 11).has_value());
+}
+
+TEST(Experiment, TheStartBoxGrowsWithTheSwarmOnly) {
+  auto preset = config::load_preset("paper-tuned", "paper-flight").value();
+  const double s_m = preset.scenario.init_min_spacing_m;  // 0.8 m in paper-flight
+  // 7 vehicles: s·(1.5·√7 − 1) = 2.97·s, inside the paper's 3 m box, which stays.
+  EXPECT_DOUBLE_EQ(config::start_box_m(preset.scenario), 3.0);
+  // 100: s·(1.5·10 − 1) = 14·s; and every one of them placed at least s apart.
+  preset.scenario.vehicles = 100;
+  EXPECT_NEAR(config::start_box_m(preset.scenario), 14.0 * s_m, 1e-12);
+  const auto pos = config::start_positions(preset, 3);
+  ASSERT_TRUE(pos.has_value()) << pos.error();
+  ASSERT_EQ(pos->size(), 100u);
+  double closest_m = 1e9;
+  for (std::size_t i = 0; i < pos->size(); ++i)
+    for (std::size_t j = i + 1; j < pos->size(); ++j) closest_m = std::min(closest_m, ((*pos)[i] - (*pos)[j]).norm());
+  EXPECT_GE(closest_m, s_m);
+  // A scenario can pin its box: init_box_scaling = fixed.
+  auto pinned = config::load_preset("paper-tuned", "paper-flight", {{"scenario.init_box_scaling", {"fixed", -1}}});
+  ASSERT_TRUE(pinned.has_value()) << pinned.error().message;
+  pinned->scenario.vehicles = 100;
+  EXPECT_DOUBLE_EQ(config::start_box_m(pinned->scenario), 3.0);
 }
 
 }  // namespace

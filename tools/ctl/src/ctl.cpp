@@ -369,7 +369,7 @@ int run_ctl(int argc, char** argv) {
   if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
 
   if (*config_cmd) {
-    auto preset = config::load_preset(c.common.preset, c.common.scenario);
+    auto preset = dds::load_preset(c.common);
     if (!preset) return std::fprintf(stderr, "flock-ctl: %s\n", preset.error().message.c_str()), to_int(ExitCode::kBadInput);
     for (const auto& key : config_keys) {
       auto value = config::preset_value(*preset, key);

@@ -7,11 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace flock::swarm {
 
 double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return -1.0;
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();  // not measured: null in JSON
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));

@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 namespace flock::swarm {
 
@@ -105,6 +107,23 @@ bool Supervisor::kill(const std::string& name) {
   return ::kill(it->second.pid, SIGKILL) == 0;
 }
 
+namespace {
+/// The last line of a child's log that reports an error (spdlog's "[error]"), else its last two
+/// non-empty lines (a message printed before logging started, such as CLI11's "The following
+/// argument was not expected: --x" and "Run with --help ..."); empty when there are none.
+std::string last_error_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, before_last, last, last_error;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    before_last = std::exchange(last, line);
+    if (line.find("[error]") != std::string::npos || line.find("[critical]") != std::string::npos) last_error = line;
+  }
+  if (!last_error.empty()) return last_error;
+  return before_last.empty() ? last : before_last + " " + last;
+}
+}  // namespace
+
 int Supervisor::reap() {
   int unexpected = 0;
   int status = 0;
@@ -120,7 +139,9 @@ int Supervisor::reap() {
       } else {
         ++unexpected;
         ++unexpected_;
-        log_->error("{} (pid {}) died: {}; see {}/{}.log", name, pid, rec.last_exit, log_dir_, name);
+        rec.reason = last_error_line(log_dir_ + "/" + name + ".log");
+        log_->error("{} (pid {}) died: {}{}{}; see {}/{}.log", name, pid, rec.last_exit, rec.reason.empty() ? "" : ": ",
+                    rec.reason, log_dir_, name);
       }
     }
   }

@@ -31,6 +31,7 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
     a.push_back("--dds-profiles-file");
     a.push_back(c.profiles_file);
   }
+  for (const auto& set : c.sets) a.insert(a.end(), {"--set", set});
   if (c.ros2_names) a.push_back("--ros2-names");
   if (c.drop_data_percent > 0) a.insert(a.end(), {"--dds-drop-data-percent", std::to_string(c.drop_data_percent)});
   if (c.state_delay_s > 0) a.insert(a.end(), {"--dds-state-delay-s", fmt::format("{}", c.state_delay_s)});
@@ -109,7 +110,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   dds_opts->drop_data_percent = 0;  // injected faults are for the vehicles; the monitor measures them
   dds_opts->state_delay_s = 0.0;
   auto log = app::make_logger("swarm");
-  auto preset = config::load_preset(o.common.preset, o.common.scenario);
+  auto preset = dds::load_preset(o.common);
   if (!preset) return log->error("{}", preset.error().message), 2;
   std::vector<Fault> faults;
   for (const auto& t : o.faults) {
@@ -163,15 +164,29 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
     if (!sup.start(c)) return sup.stop_all(), 1;
   }
 
-  // Wait for every vehicle, then START.
+  // Wait for every vehicle, then START. A process that dies meanwhile fails the run at once.
   const double wait0 = app::mono_now_s();
   while (!stop.stopped() && (*monitor)->vehicles_alive(app::mono_now_s()) < o.vehicles) {
+    if (sup.reap() > 0) {
+      for (const auto& [name, rec] : sup.children()) {
+        if (!rec.running && !rec.expected_exit) {
+          log->error("{} died during start-up ({}): {}", name, rec.last_exit,
+                     rec.reason.empty() ? "no message in its log" : rec.reason);
+        }
+      }
+      sup.stop_all();
+      return 1;
+    }
     if (app::mono_now_s() - wait0 > o.start_timeout_s) {
-      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", (*monitor)->vehicles_alive(app::mono_now_s()),
-                o.vehicles, o.start_timeout_s);
+      const int alive = (*monitor)->vehicles_alive(app::mono_now_s());
+      if (alive == 0) {
+        log->error("no vehicle came up in {:.0f} s (see {}/logs): not starting", o.start_timeout_s, o.out_dir);
+        sup.stop_all();
+        return 1;
+      }
+      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", alive, o.vehicles, o.start_timeout_s);
       break;
     }
-    sup.reap();
     stop.wait_for(std::chrono::milliseconds(100));
   }
   log->info("{} vehicles up after {:.1f} s: START", (*monitor)->vehicles_alive(app::mono_now_s()),

@@ -62,7 +62,10 @@ struct ScenarioParams {
   std::string name = "paper-sim";
   int vehicles = 7;                    ///< including the leader (id 1)
   double duration_s = 120.0;
-  double init_box_m = 3.0;             ///< followers start uniformly in a square this wide
+  double init_box_m = 3.0;             ///< followers start uniformly in a square this wide (at least)
+  /// init_box_scaling = grow (false): the box widens to fit `vehicles` at the spacing when it is too
+  /// small (start_box_m); fixed (true): it stays, and too many vehicles for it are an error.
+  bool init_box_fixed = false;
   double init_min_spacing_m = 1.0;     ///< minimum start distance between any two vehicles
   double altitude_m = 1.0;             ///< 2-D runs fly at this fixed height
   core::PathParams path;

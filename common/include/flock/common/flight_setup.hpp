@@ -33,6 +33,12 @@ std::expected<std::unique_ptr<core::Guidance>, std::string> make_leader_guidance
 
 /// Seeded start positions: leader (id 1) at the path start, followers uniformly in a square of
 /// init_box_m around it with at least init_min_spacing_m between any two vehicles.
+/// The width of the square the followers start in: scenario.init_box_m, widened (unless the
+/// scenario fixes it) to s·(1.5·√N − 1) for N vehicles at least s = init_min_spacing_m apart. That
+/// keeps the disks of diameter s below 35 % of the box grown by s (random placement jams near
+/// 55 %), and leaves the 7-vehicle paper box (3 m at 1 m) as it is.
+double start_box_m(const ScenarioParams& scenario);
+
 std::expected<std::vector<core::Vec3>, std::string> start_positions(const Preset& preset, unsigned seed);
 
 }  // namespace flock::config

@@ -18,8 +18,9 @@
 
 #include <cstdio>
 #include <expected>
-#include <memory>
+#include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,11 +49,14 @@ struct RunSummary {
   int vehicles = 0;
   double duration_s = 0.0;
   std::optional<double> formation_time_s;
-  double order_mean = 0, order_min = 0, d_avg_mean_m = 0, d_max_mean_m = 0, distance_error_m = 0;
-  double d_min_m = 0;
+  // A figure that was not measured (no frame recorded, no step timed) stays NaN: null in JSON.
+  static constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+  double order_mean = kNotMeasured, order_min = kNotMeasured, d_avg_mean_m = kNotMeasured,
+         d_max_mean_m = kNotMeasured, distance_error_m = kNotMeasured;
+  double d_min_m = kNotMeasured;
   long unsafe_steps = 0;
-  double effort_mean_mps2 = 0, effort_std_mps2 = 0, path_length_mean_m = 0;
-  double step_time_us_median = 0;
+  double effort_mean_mps2 = kNotMeasured, effort_std_mps2 = kNotMeasured, path_length_mean_m = kNotMeasured;
+  double step_time_us_median = kNotMeasured;
   std::map<std::string, double> extras;  ///< written as extra numeric keys
   bool interrupted = false;              ///< stopped (signal) before its planned end
 };

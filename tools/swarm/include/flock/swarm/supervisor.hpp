@@ -2,7 +2,7 @@
 // Starts the swarm's processes (posix_spawn of the binaries next to flock-swarm: no fork of a
 // process whose Fast DDS threads hold locks), redirects each one's stdout/stderr to
 // LOGDIR/NAME.log, and reaps them: a child that exits is reported once, with its exit code or
-// signal, unless the supervisor itself stopped it. A binary that cannot be executed is an error of
+// signal and the last error line of its log, unless the supervisor itself stopped it. A binary that cannot be executed is an error of
 // start(), naming it. Children get SIGTERM when the supervisor dies (FLOCK_STOP_WITH_PARENT_PID,
 // see run_shell.hpp), with default signal dispositions and an empty signal mask. stop_all() sends
 // SIGTERM, waits, then SIGKILLs.
@@ -30,6 +30,7 @@ struct ChildRecord {
   bool running = false;
   bool expected_exit = false;     ///< stopped or killed on purpose
   std::string last_exit;          ///< "exit 0", "signal 9", …
+  std::string reason;             ///< the last error line of its log when it died unexpectedly
   int starts = 0;
 };
 
