@@ -179,7 +179,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
     }
     if (app::mono_now_s() - wait0 > o.start_timeout_s) {
       const int alive = (*monitor)->vehicles_alive(app::mono_now_s());
-      if (alive == 0) {
+      if (alive == 0 && !o.attach) {
         log->error("no vehicle came up in {:.0f} s (see {}/logs): not starting", o.start_timeout_s, o.out_dir);
         sup.stop_all();
         return 1;
