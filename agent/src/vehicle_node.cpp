@@ -151,7 +151,7 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     pose_ = p;
     pose_rx_s_ = mono_now_s();
     pose_rx_wall_s_ = wall_s();
-    if (rx_delay_us_.size() < 100000) rx_delay_us_.push_back((pose_rx_wall_s_ - stamp_s) * 1e6);
+    rx_delay_us_.add((pose_rx_wall_s_ - stamp_s) * 1e6);
     ++pose_seq_;
   }
   if (auto* w = wake_.load()) w->notify();
@@ -485,14 +485,9 @@ void VehicleNode::write_status() {
   status_.set("others_alive", alive);
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return kNotMeasured;
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  status_.set("pose_rx_delay_us_median", median(rx_delay_us_));
-  status_.set("wake_delay_us_median", median(wake_delay_us_));
-  status_.set("step_us_median", median(step_us_));
+  status_.set("pose_rx_delay_us_median", rx_delay_us_.median());
+  status_.set("wake_delay_us_median", wake_delay_us_.median());
+  status_.set("step_us_median", step_us_.median());
   status_.write();
 }
 
@@ -527,9 +522,9 @@ int VehicleNode::run(app::StopSignal& stop) {
       std::optional<Outgoing> out;
       {
         std::lock_guard lock(mutex_);
-        if (triggered && wake_delay_us_.size() < 100000) wake_delay_us_.push_back((now - pose_rx_s_) * 1e6);
+        if (triggered) wake_delay_us_.add((now - pose_rx_s_) * 1e6);
         out = step_locked(now, triggered);
-        if (step_us_.size() < 100000) step_us_.push_back((mono_now_s() - now) * 1e6);
+        step_us_.add((mono_now_s() - now) * 1e6);
         stepped_pose_seq_ = pose_seq_;
       }
       publish(std::move(out));

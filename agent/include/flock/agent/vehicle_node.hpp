@@ -24,6 +24,7 @@
 #include <flock/common/flight_setup.hpp>
 #include <flock/core/guidance.hpp>
 #include "flock/common/app/logging.hpp"
+#include "flock/common/app/recent_samples.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/failsafe/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
@@ -146,7 +147,8 @@ class VehicleNode {
   /// misses of other ids' instances are not this vehicle's.
   std::optional<eprosima::fastrtps::rtps::InstanceHandle_t> own_pose_instance_;
   std::uint64_t steps_ = 0;
-  std::vector<double> rx_delay_us_, wake_delay_us_, step_us_;  ///< pose transport, wake-up, step; for the status
+  /// Pose transport, wake-up and step times of the latest 1024 steps, for the status file's medians.
+  app::RecentSamples rx_delay_us_, wake_delay_us_, step_us_;
   double estop_latency_ms_ = -1.0;
   /// Another writer of our own id's state: before run(), create() refuses to start; during run(),
   /// this node stops writing velocity commands (two commanders of one vehicle: neither is trusted).
