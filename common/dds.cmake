@@ -15,9 +15,10 @@ add_library(flock_dds STATIC
   src/dds/status_file.cpp
   src/dds/mission_gate.cpp
   src/dds/names.cpp
+  src/dds/security.cpp
 )
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flock_dds
   PUBLIC flock::idl flock::modes flock::core fastrtps spdlog::spdlog CLI11::CLI11 PRIVATE flock::data_dir
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json OpenSSL::Crypto)

@@ -54,10 +54,10 @@ new_key() {  # new_key FILE: an ECDSA P-256 private key (Fast DDS: ECDSA-SHA256)
   chmod 600 "$1"
 }
 
-new_ca() {  # new_ca NAME SUBJECT
+new_ca() {  # new_ca NAME SUBJECT (digitalSignature: Fast DDS 2.9 checks the S/MIME signer's key usage)
   new_key "$DIR/private/$1.key.pem"
   openssl req -x509 -new -sha256 -key "$DIR/private/$1.key.pem" -subj "$2" -days $((DAYS * 10)) \
-    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign" \
+    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
     -out "$DIR/public/$1.cert.pem" 2> /dev/null
   chmod 644 "$DIR/public/$1.cert.pem"
 }

@@ -49,7 +49,9 @@ std::expected<std::unique_ptr<AgentNode>, dds::DdsError> AgentNode::create(const
 }
 
 std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOptions& dds) {
-  auto participant = dds::Participant::create(dds);
+  dds::ParticipantOptions own = dds;
+  own.vehicle_id = static_cast<std::uint32_t>(options_.id);  // with security: the enclave must be this vehicle's
+  auto participant = dds::Participant::create(own);
   if (!participant) return std::unexpected(participant.error());
   participant_ = std::move(*participant);
   const double deadline_s = 3.0 * dt_s_;
@@ -58,6 +60,7 @@ std::expected<void, dds::DdsError> AgentNode::connect(const dds::ParticipantOpti
   state_cb.on_sample = [this](const msg::UavState& s, const fdds::SampleInfo& i) { on_state(s, i); };
   state_cb.on_liveliness_changed = [this](const auto& s) { on_state_liveliness(s); };
   state_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("state", s.total_count_change); };
+  state_cb.on_rejected = [this](std::uint32_t id, const dds::Rejection& r) { rejects_.reject("state", id, r); };
   if (auto r = participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
     return std::unexpected(r.error());
   }
@@ -494,8 +497,7 @@ void AgentNode::write_status() {
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
   status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(-1.0));
   status_.set("state_loss_fraction_max", state_loss_max_);
-  for (auto r : {dds::RejectReason::kNotFinite, dds::RejectReason::kOutOfRange, dds::RejectReason::kBadId,
-                 dds::RejectReason::kDuplicateId}) {
+  for (auto r : dds::kRejectReasons) {
     status_.set("rejected_" + std::string(dds::to_string(r)), static_cast<double>(rejects_.count(r)));
   }
   int alive = 0;

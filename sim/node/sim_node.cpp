@@ -71,6 +71,7 @@ std::expected<std::unique_ptr<SimNode>, std::string> SimNode::create(const dds::
   SimNode* raw = self.get();
   dds::ReaderCallbacks<msg::VelocityCommand> cmd_cb;
   cmd_cb.on_sample = [raw](const msg::VelocityCommand& c, const auto&) { raw->on_command(c); };
+  cmd_cb.on_rejected = [raw](std::uint32_t id, const dds::Rejection& r) { raw->rejects_.reject("velocity_command", id, r); };
   cmd_cb.on_deadline_missed = [raw](const auto& s) {
     std::lock_guard lock(raw->mutex_);
     raw->deadline_misses_ += static_cast<std::uint64_t>(s.total_count_change);
@@ -231,6 +232,7 @@ void SimNode::write_status() {
   status_.set("node", std::string("sim"));
   status_.set("vehicles", static_cast<double>(vehicles_.size()));
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
+  status_.set("rejected_not-owner", static_cast<double>(rejects_.count(dds::RejectReason::kNotOwner)));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("estops", static_cast<double>(estops_));
   status_.set("estop_latency_ms_max", estop_latency_ms_max_);

@@ -56,6 +56,9 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
     if (!raw->own_ids_.contains(c.id())) return;  // another bridge's vehicle, or a bad id
     raw->enqueue(c);
   };
+  cmd_cb.on_rejected = [raw](std::uint32_t id, const dds::Rejection& r) {
+    if (raw->own_ids_.contains(id)) raw->rejects_->reject("velocity_command", id, r);
+  };
   if (auto r = self->participant_->make_reader<msg::VelocityCommand>(
           cmd_cb, dds::with_deadline(3.0 * preset.mrf.period_s));
       !r) {

@@ -30,6 +30,14 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
       ->check(CLI::Range(0, 100));
   app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
       ->check(finite_in(0.0, 1.0));
+  app.add_option("--security", o.security_enclave,
+                 "DDS-Security enclave DIR/enclaves/NAME (scripts/keystore.sh; docs/security.md); default "
+                 "$FLOCK_SECURITY_ENCLAVE, none: no security")
+      ->envname("FLOCK_SECURITY_ENCLAVE");
+  app.add_flag("--require-security", o.require_security,
+               "Refuse to start without a --security enclave (also $FLOCK_REQUIRE_SECURITY=1, or "
+               "require-security = true in a --config file)")
+      ->envname("FLOCK_REQUIRE_SECURITY");
 }
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
@@ -61,6 +69,11 @@ std::expected<ParticipantOptions, std::string> apply_common_options(const Common
                                                                     const std::string& node_name) {
   if (auto lvl = set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
   if (auto named = check_swarm_name(Naming{o.ros2_names, o.swarm}); !named) return std::unexpected(named.error());
+  if (o.require_security && o.security_enclave.empty()) {
+    return std::unexpected(node_name + ": --require-security is set but no enclave is given: pass --security "
+                                       "DIR/enclaves/NAME or set FLOCK_SECURITY_ENCLAVE (make one with "
+                                       "scripts/keystore.sh; docs/security.md)");
+  }
   ParticipantOptions p;
   p.domain_id = o.domain_id;
   p.swarm = o.swarm;
@@ -70,6 +83,7 @@ std::expected<ParticipantOptions, std::string> apply_common_options(const Common
   p.ros2_names = o.ros2_names;
   p.drop_data_percent = o.drop_data_percent;
   p.state_delay_s = o.state_delay_s;
+  p.security_enclave = o.security_enclave;
   return p;
 }
 

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <random>
 #include <set>
+#include <sstream>
 
 
 namespace flock::dds {
@@ -59,6 +60,42 @@ const char* policy_name(fdds::QosPolicyId_t id) {
 
 }  // namespace
 
+/// Learns each remote writer's vehicle partitions from discovery, and logs the participants that
+/// authentication refused. Access control has already checked those partitions against the
+/// writer's signed permissions when its samples reach a reader (a writer it refuses is not matched).
+static std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream out;
+  out << guid;
+  return out.str();
+}
+
+class Participant::DiscoveryListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(WriterOwnership& ownership) : ownership_(ownership) {}
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    const fdds::InstanceHandle_t handle(info.info.guid());
+    if (info.status == Status::REMOVED_WRITER) {
+      ownership_.remove(handle);
+    } else {
+      ownership_.set(handle, info.info.m_qos.m_partition.getNames());
+    }
+  }
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+    if (info.status == Status::UNAUTHORIZED_PARTICIPANT) {
+      make_logger("dds")->warn("security: refused participant {} (its certificate or permissions did not verify "
+                               "against this enclave's CAs)", guid_text(info.guid));
+    } else {
+      make_logger("dds")->debug("security: participant {} authenticated", guid_text(info.guid));
+    }
+  }
+
+ private:
+  WriterOwnership& ownership_;
+};
+
 void detail::report_incompatible_qos(const std::string& topic, const char* side,
                                      const fdds::IncompatibleQosStatus& status, std::atomic<int>& counter) {
   counter += static_cast<int>(status.total_count_change);
@@ -72,6 +109,7 @@ void detail::report_incompatible_qos(const std::string& topic, const char* side,
 int exit_code(DdsErrc code) {
   switch (code) {
     case DdsErrc::kBadOption:
+    case DdsErrc::kSecurity:
     case DdsErrc::kProfileFile:
     case DdsErrc::kProfile: return to_int(ExitCode::kBadInput);
     case DdsErrc::kDuplicateId: return to_int(ExitCode::kDuplicateId);
@@ -132,18 +170,48 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
     log->warn("fault injection: every 'state' sample is delivered {:.3f} s late", options.state_delay_s);
 
   std::unique_ptr<Participant> self(new Participant(options));
-  self->participant_ = factory->create_participant(options.domain_id, pqos);
+  if (!options.security_enclave.empty()) {
+    if (options.ros2_names) {
+      return std::unexpected(DdsError{DdsErrc::kSecurity,
+                                      "--security with --ros2-names is not supported: the vehicle ids are bound to "
+                                      "identities through partitions, which ROS 2 names do not use (docs/security.md)"});
+    }
+    auto enclave = check_enclave(options.security_enclave);
+    if (!enclave) return std::unexpected(enclave.error());
+    if (options.vehicle_id != 0 && enclave->vehicle_id != options.vehicle_id) {
+      const std::string whose = enclave->vehicle_id == 0 ? "no vehicle's"
+                                                         : "vehicle " + std::to_string(enclave->vehicle_id) + "'s";
+      return std::unexpected(DdsError{DdsErrc::kSecurity, "this process flies vehicle " + std::to_string(options.vehicle_id) +
+                                                              " but the enclave '" + options.security_enclave + "' is " +
+                                                              whose + " (cert.pem subject " + enclave->subject + ")"});
+    }
+    // An enclave of a vehicle writes in its partition even from a tool (flock-ctl inject).
+    self->options_.vehicle_id = enclave->vehicle_id;
+    add_security_properties(pqos, options.security_enclave);
+    if (enclave->valid_for_s < 7 * 86400.0)
+      log->warn("security: the certificate of '{}' expires in {:.1f} days", options.security_enclave,
+                enclave->valid_for_s / 86400.0);
+    log->info("security: enclave '{}' ({})", options.security_enclave, enclave->subject);
+    self->discovery_listener_ = std::make_unique<DiscoveryListener>(self->ownership_);
+  }
+  self->participant_ = factory->create_participant(options.domain_id, pqos, self->discovery_listener_.get(),
+                                                   fdds::StatusMask::none());
   if (self->participant_ == nullptr) {
     return std::unexpected(DdsError{
-        DdsErrc::kParticipant, "cannot create a participant on domain " +
-                                   std::to_string(options.domain_id) + " with profile '" +
-                                   options.profile + "'"});
+        self->secure() ? DdsErrc::kSecurity : DdsErrc::kParticipant,
+        "cannot create a participant on domain " + std::to_string(options.domain_id) + " with profile '" +
+            options.profile + "'" +
+            (self->secure() ? "; Fast DDS's security plugins refused the enclave '" + options.security_enclave + "'"
+                            : std::string())});
   }
   // Plain names: the swarm is the partition. ROS 2 names: no partition (ROS 2 uses none); the
   // swarm is the topics' namespace instead.
   const std::string partition = dds_partition(options.naming());
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
   if (!partition.empty()) pub_qos.partition().push_back(partition.c_str());
+  // With security, a vehicle's writers also publish in its partition, which only its permissions grant.
+  if (self->secure() && self->options_.vehicle_id != 0)
+    pub_qos.partition().push_back(vehicle_partition(self->options_.vehicle_id).c_str());
   self->publisher_ = self->participant_->create_publisher(pub_qos);
   if (self->publisher_ == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot create the publisher for swarm '" +
@@ -159,6 +227,17 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
   log->debug("participant '{}' on domain {} (profile '{}', swarm '{}', {} names)", options.node_name,
              options.domain_id, options.profile, options.swarm, options.ros2_names ? "ROS 2" : "plain");
   return self;
+}
+
+detail::OwnerCheck Participant::owner_check(const std::string& topic) {
+  if (!secure() || (topic != "state" && topic != "velocity_command")) return {};
+  const auto own_prefix = participant_->guid().guidPrefix;
+  return [this, own_prefix](const fdds::SampleInfo& info, std::uint32_t id) {
+    // This process's own writers are trusted: the local access control checked their partitions.
+    if (eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle).guidPrefix == own_prefix)
+      return true;
+    return ownership_.owns(info.publication_handle, id);
+  };
 }
 
 Participant::~Participant() {

@@ -44,6 +44,7 @@ std::string_view to_string(RejectReason r) {
     case RejectReason::kOutOfRange: return "out-of-range";
     case RejectReason::kBadId: return "bad-id";
     case RejectReason::kDuplicateId: return "duplicate-id";
+    case RejectReason::kNotOwner: return "not-owner";
   }
   return "?";
 }

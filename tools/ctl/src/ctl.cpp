@@ -72,7 +72,7 @@ int connect(Ctx& c) {
   if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
   c.log = dds::make_logger("ctl");
   auto p = dds::Participant::create(*o);
-  if (!p) return c.log->error("{}", p.error().message), 1;
+  if (!p) return c.log->error("{}", p.error().message), dds::exit_code(p.error().code);
   c.participant = std::move(*p);
   return 0;
 }

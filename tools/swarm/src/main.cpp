@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
   app.add_flag("--attach", o.attach, "Start no process: monitor a swarm started elsewhere, send START, record");
+  app.add_flag("--secure", o.secure,
+               "DDS-Security: a throwaway keystore for this run (deleted at the end), an enclave per process "
+               "(docs/security.md)");
   app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");

@@ -53,6 +53,7 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
     }
     raw->seen_[s.id()] = Seen{s, now, info.publication_handle};
   };
+  state_cb.on_rejected = [raw](std::uint32_t id, const dds::Rejection& r) { raw->rejects_->reject("state", id, r); };
   state_cb.on_deadline_missed = [raw](const auto& s) {
     std::lock_guard lock(raw->mutex_);
     raw->own_deadline_misses_ += s.total_count_change;
@@ -74,6 +75,9 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
     const double us = static_cast<double>(c.stamp_ns() - c.pose_stamp_ns()) * 1e-3;
     std::lock_guard lock(raw->mutex_);
     if (raw->latency_us_.size() < 2'000'000) raw->latency_us_.push_back(us);
+  };
+  cmd_cb.on_rejected = [raw](std::uint32_t id, const dds::Rejection& r) {
+    raw->rejects_->reject("velocity_command", id, r);
   };
   if (auto r = self->participant_->make_reader<msg::VelocityCommand>(cmd_cb, dds::with_deadline(deadline_s)); !r) {
     return std::unexpected(r.error());

@@ -86,9 +86,29 @@ bool Supervisor::start(const ChildSpec& spec) {
   rec.pid = pid;
   rec.running = true;
   rec.expected_exit = false;
+  rec.exit_code = -1;
   ++rec.starts;
   log_->info("started {} (pid {}), log {}", spec.name, pid, log_path);
   return true;
+}
+
+int Supervisor::run_to_end(const ChildSpec& spec, double timeout_s) {
+  if (!start(spec)) return -1;
+  ChildRecord& rec = children_.at(spec.name);
+  rec.expected_exit = true;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (rec.running && std::chrono::steady_clock::now() < until) {
+    reap();
+    if (rec.running) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!rec.running) return rec.exit_code;
+  log_->error("{} (pid {}) still running after {:.0f} s: SIGKILL", spec.name, rec.pid, timeout_s);
+  ::kill(rec.pid, SIGKILL);
+  while (rec.running) {
+    reap();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
 }
 
 bool Supervisor::restart(const std::string& name) {
@@ -115,6 +135,7 @@ int Supervisor::reap() {
       rec.running = false;
       rec.last_exit = WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                                         : "signal " + std::to_string(WTERMSIG(status));
+      rec.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       if (rec.expected_exit) {
         log_->info("{} (pid {}) ended: {}", name, pid, rec.last_exit);
       } else {

@@ -1,5 +1,6 @@
 #include "flock/swarm/swarm_app.hpp"
 
+#include "flock/common/data_dir.hpp"
 #include "flock/common/dds/clock.hpp"
 #include "flock/common/dds/logging.hpp"
 #include "flock/common/dds/status_file.hpp"
@@ -11,12 +12,20 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace flock::swarm {
 namespace {
+
+// --secure starts the children this far apart. Fast DDS 2.9's authentication handshake can stall
+// for good between two participants that start at the same moment on a loaded host (seen: 7
+// vehicles started together, 2-core machine, some pairs never authenticated, so some vehicles did
+// not see each other or the START; 0.5 s apart, a few pairs still; 1 s apart, every pair authenticated
+// in every run (docs/security.md).
+constexpr std::chrono::milliseconds kSecureStartStagger{1000};
 
 std::string vehicle_name(int id) { return id == 1 ? "leader" : "agent-" + std::to_string(id); }
 
@@ -32,10 +41,52 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
     a.push_back(c.profiles_file);
   }
   if (c.ros2_names) a.push_back("--ros2-names");
+  if (c.require_security) a.push_back("--require-security");
   if (c.drop_data_percent > 0) a.insert(a.end(), {"--dds-drop-data-percent", std::to_string(c.drop_data_percent)});
   if (c.state_delay_s > 0) a.insert(a.end(), {"--dds-state-delay-s", fmt::format("{}", c.state_delay_s)});
   return a;
 }
+
+/// --secure: a keystore in a fresh temporary folder, made by scripts/keystore.sh (its output in
+/// LOGDIR/keystore-*.log), with the enclaves "monitor" (operator), "sim", "leader" and "agent-N";
+/// the folder and its private keys are deleted with this object.
+class ThrowawayKeystore {
+ public:
+  static std::expected<std::unique_ptr<ThrowawayKeystore>, std::string> create(int vehicles, const std::string& log_dir,
+                                                                               const std::shared_ptr<spdlog::logger>& log) {
+    std::string pattern = (std::filesystem::temp_directory_path() / "flock-keystore-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) return std::unexpected("--secure: cannot create a temporary folder " + pattern);
+    std::unique_ptr<ThrowawayKeystore> self(new ThrowawayKeystore(pattern));
+    const std::filesystem::path script = common::data_path("scripts/keystore.sh");
+    Supervisor tool(script.parent_path().string(), log_dir, log);
+    auto run = [&](const std::string& what, const std::vector<std::string>& args) -> std::expected<void, std::string> {
+      const int rc = tool.run_to_end({"keystore-" + what, script.filename().string(), args}, 60.0);
+      if (rc != 0) return std::unexpected("--secure: " + script.string() + " failed for " + what + " (exit " +
+                                          std::to_string(rc) + "; see " + log_dir + "/keystore-" + what + ".log)");
+      return {};
+    };
+    if (auto ok = run("create", {"create", self->dir_}); !ok) return std::unexpected(ok.error());
+    std::vector<std::pair<std::string, std::vector<std::string>>> enclaves{{"monitor", {"operator"}}, {"sim", {"sim"}},
+                                                                           {"leader", {"leader", "--id", "1"}}};
+    for (int id = 2; id <= vehicles; ++id) enclaves.push_back({vehicle_name(id), {"agent", "--id", std::to_string(id)}});
+    for (const auto& [name, role] : enclaves) {
+      std::vector<std::string> args{"enclave", self->dir_, name};
+      args.insert(args.end(), role.begin(), role.end());
+      if (auto ok = run(name, args); !ok) return std::unexpected(ok.error());
+    }
+    log->info("--secure: throwaway keystore {} ({} enclaves)", self->dir_, enclaves.size());
+    return self;
+  }
+  ~ThrowawayKeystore() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string enclave(const std::string& name) const { return dir_ + "/enclaves/" + name; }
+
+ private:
+  explicit ThrowawayKeystore(std::string dir) : dir_(std::move(dir)) {}
+  std::string dir_;
+};
 
 std::expected<void, std::string> write_supervisor_json(const std::string& path, const Supervisor& sup,
                                                       const std::vector<Fault>& faults, double start_wall_s,
@@ -118,11 +169,34 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
     if (f->id < 1 || f->id > o.vehicles) return log->error("fault '{}': no vehicle {}", t, f->id), 2;
     faults.push_back(*f);
   }
+  if (o.secure && (o.attach || !o.common.security_enclave.empty())) {
+    return log->error("--secure makes a keystore for the processes flock-swarm starts: without --attach, and "
+                      "without --security (an attached monitor takes --security DIR/enclaves/NAME of an operator)"),
+           2;
+  }
+  if (!o.secure && !o.attach && !o.common.security_enclave.empty()) {
+    return log->error("--security gives one enclave, but flock-swarm starts every vehicle and each needs its own: "
+                      "use --secure (a throwaway keystore), or --attach to a swarm started by hand"),
+           2;
+  }
   if (auto claimed = claim_run_folder(o.out_dir, o.force, o.attach); !claimed) return log->error("{}", claimed.error()), 2;
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir + "/logs", ec);
   std::filesystem::create_directories(o.out_dir + "/status", ec);
   if (ec) return log->error("cannot create {}: {}", o.out_dir, ec.message()), 2;
+  std::unique_ptr<ThrowawayKeystore> keystore;
+  if (o.secure) {
+    auto made = ThrowawayKeystore::create(o.vehicles, o.out_dir + "/logs", log);
+    if (!made) return log->error("{}", made.error()), 1;
+    keystore = std::move(*made);
+    dds_opts->security_enclave = keystore->enclave("monitor");
+  }
+  // Every child: the common flags, and with --secure its own enclave.
+  auto child = [&](const std::string& name, const std::string& binary) {
+    ChildSpec c{name, binary, common_args(o.common)};
+    if (keystore) c.args.insert(c.args.end(), {"--security", keystore->enclave(name)});
+    return c;
+  };
 
   common::RunInfo info;
   info.controller = o.controller.empty() ? preset->controller : o.controller;
@@ -139,10 +213,9 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   }
 
   Supervisor sup(o.bin_dir.empty() ? self_dir() : o.bin_dir, o.out_dir + "/logs", log);
-  const auto base = common_args(o.common);
   const std::string status_dir = o.out_dir + "/status/";
   if (!o.attach) {
-    ChildSpec sim{"sim", "flock-sim", base};
+    ChildSpec sim = child("sim", "flock-sim");
     // One insert of std::strings: a range-for over {"…", to_string(…).c_str()} read the
     // temporary string after its end of life (ASan: stack-use-after-scope).
     sim.args.insert(sim.args.end(), {"--vehicles", std::to_string(o.vehicles), "--seed", std::to_string(o.seed),
@@ -152,15 +225,17 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
       if (f.action == "drop-pose") sim.args.insert(sim.args.end(), {"--drop-pose", fmt::format("{}@{}", f.id, f.t_s)});
     }
     if (!sup.start(sim)) return 1;
+    if (keystore) stop.wait_for(kSecureStartStagger);
   }
   for (int id = 1; id <= o.vehicles && !stop.stopped() && !o.attach; ++id) {
-    ChildSpec c{vehicle_name(id), id == 1 ? "flock-leader" : "flock-agent", base};
+    ChildSpec c = child(vehicle_name(id), id == 1 ? "flock-leader" : "flock-agent");
     c.args.insert(c.args.end(), {"--id", std::to_string(id), "--status-file", status_dir + vehicle_name(id) + ".json"});
     if (id != 1) {
       if (!o.controller.empty()) c.args.insert(c.args.end(), {"--controller", o.controller});
       c.args.insert(c.args.end(), o.agent_args.begin(), o.agent_args.end());
     }
     if (!sup.start(c)) return sup.stop_all(), 1;
+    if (keystore) stop.wait_for(kSecureStartStagger);
   }
 
   // Wait for every vehicle, then START.

@@ -1,6 +1,6 @@
 #pragma once
 // Flags every DDS process shares (--config, --domain, --swarm, --dds-profile, --dds-profiles-file,
-// --ros2-names, --log-level, --preset) and the start-up that goes with them. A --config file holds the same
+// --ros2-names, --log-level, --preset, --security, --require-security) and the start-up that goes with them. A --config file holds the same
 // flags as "name = value" lines (CLI11 INI/TOML); flags given on the command line override it.
 
 #include "flock/common/dds/participant.hpp"
@@ -24,6 +24,8 @@ struct CommonOptions {
   bool ros2_names = false;     ///< ROS 2 topic and type names (names.hpp); `ros2-names = true` in a --config file
   int drop_data_percent = 0;   ///< fault injection (tests): see ParticipantOptions
   double state_delay_s = 0.0;  ///< fault injection (tests): see ParticipantOptions
+  std::string security_enclave;  ///< --security DIR/enclaves/NAME or $FLOCK_SECURITY_ENCLAVE; empty: no security
+  bool require_security = false;  ///< --require-security: refuse to start without an enclave
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
@@ -37,7 +39,8 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 /// (flock::parse::double_in; CLI11's own Range lets "nan" through).
 CLI::Validator finite_in(double min, double max);
 
-/// Applies the log level; returns the participant options for `node_name`.
+/// Applies the log level; returns the participant options for `node_name`. Without an enclave
+/// while --require-security is set, the error says so (the caller exits 2).
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& options,
                                                                     const std::string& node_name);
 

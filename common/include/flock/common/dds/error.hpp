@@ -17,6 +17,7 @@ enum class DdsErrc {
   kWriter,
   kReader,
   kDuplicateId,   ///< another process already publishes this vehicle id
+  kSecurity,      ///< no enclave where one is required, or an enclave file that is missing or does not verify
 };
 
 struct DdsError {

@@ -7,16 +7,22 @@
 // teardown is delete_contained_entities() then delete_participant(). Writers and readers returned
 // here are handles owned by the participant: they are valid until the Participant is destroyed,
 // and reader callbacks stop before the destructor returns. Callbacks run on Fast DDS threads.
+// With a security enclave (security.hpp, docs/security.md) the participant is authenticated,
+// access-controlled and encrypted, and its readers of `state` and `velocity_command` drop a sample
+// for vehicle N unless its writer publishes in vehicle N's partition (ReaderCallbacks::on_rejected).
 
 #include "flock/common/dds/error.hpp"
 #include "flock/common/dds/names.hpp"
+#include "flock/common/dds/security.hpp"
 #include "flock/common/dds/topics.hpp"
+#include "flock/common/dds/validation.hpp"
 
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
 #include <fastdds/dds/core/status/IncompatibleQosStatus.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -58,6 +64,11 @@ struct ParticipantOptions {
   int drop_data_percent = 0;
   /// Fault injection for tests: every sample read on the 'state' topic reaches its callback this late.
   double state_delay_s = 0.0;
+  /// DDS-Security enclave folder (DIR/enclaves/NAME, scripts/keystore.sh); empty: no security.
+  std::string security_enclave;
+  /// The vehicle this process's writers publish for (agents, the leader); 0: none. With security
+  /// it must be the enclave's vehicle, and the writers also publish in its partition "@v<N>".
+  std::uint32_t vehicle_id = 0;
 
   Naming naming() const { return Naming{ros2_names, swarm}; }
 };
@@ -71,6 +82,9 @@ struct ReaderCallbacks {
   std::function<void(const fdds::RequestedDeadlineMissedStatus&)> on_deadline_missed;
   std::function<void(const fdds::LivelinessChangedStatus&)> on_liveliness_changed;
   std::function<void(const fdds::SubscriptionMatchedStatus&)> on_matched;
+  /// A sample dropped before on_sample: with security, a state or velocity_command for vehicle N
+  /// from a writer not in vehicle N's partition (RejectReason::kNotOwner).
+  std::function<void(std::uint32_t id, const Rejection&)> on_rejected;
 };
 
 template <class Msg>
@@ -117,12 +131,17 @@ class WriterListener final : public fdds::DataWriterListener {
   std::atomic<int>& counter_;
 };
 
+/// With security: whether the writer of a sample may publish for vehicle `id` (Participant::owns).
+using OwnerCheck = std::function<bool(const fdds::SampleInfo&, std::uint32_t id)>;
+
 template <class Msg>
 class CallbackListener final : public fdds::DataReaderListener {
  public:
   /// delay_s > 0: samples reach on_sample that much later, in order, from a thread of this listener.
-  CallbackListener(ReaderCallbacks<Msg> cb, std::atomic<int>& incompatible_qos, double delay_s = 0.0)
-      : cb_(std::move(cb)), incompatible_qos_(incompatible_qos), delay_(delay_s) {
+  /// owner: set, samples whose writer does not own their id are dropped (cb.on_rejected).
+  CallbackListener(ReaderCallbacks<Msg> cb, std::atomic<int>& incompatible_qos, double delay_s = 0.0,
+                   OwnerCheck owner = {})
+      : cb_(std::move(cb)), incompatible_qos_(incompatible_qos), delay_(delay_s), owner_(std::move(owner)) {
     if (delay_s > 0.0) delayer_ = std::thread([this] { deliver_delayed(); });
   }
   ~CallbackListener() override {
@@ -139,6 +158,15 @@ class CallbackListener final : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !cb_.on_sample) continue;
+      if constexpr (requires { sample.id(); }) {
+        if (owner_ && !owner_(info, sample.id())) {
+          if (cb_.on_rejected)
+            cb_.on_rejected(sample.id(), {RejectReason::kNotOwner, "its writer's identity does not own vehicle " +
+                                                                       std::to_string(sample.id()) + " (not in partition " +
+                                                                       vehicle_partition(sample.id()) + ")"});
+          continue;
+        }
+      }
       if (!delayer_.joinable()) {
         cb_.on_sample(sample, info);
         continue;
@@ -191,6 +219,7 @@ class CallbackListener final : public fdds::DataReaderListener {
   ReaderCallbacks<Msg> cb_;
   std::atomic<int>& incompatible_qos_;
   std::chrono::duration<double> delay_;
+  OwnerCheck owner_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Delayed> queue_;
@@ -221,7 +250,8 @@ class Participant {
     auto topic = topic_for<Msg>();
     if (!topic) return std::unexpected(topic.error());
     const double delay_s = std::string(TopicTraits<Msg>::kName) == "state" ? options_.state_delay_s : 0.0;
-    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_, delay_s);
+    auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_, delay_s,
+                                                                    owner_check(TopicTraits<Msg>::kName));
     auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get());
     if (!r) return std::unexpected(r.error());
     std::lock_guard lock(mutex_);
@@ -233,9 +263,15 @@ class Participant {
   /// Remote endpoints refused so far for an incompatible QoS (each is also logged as an error).
   int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
+  bool secure() const { return !options_.security_enclave.empty(); }
 
  private:
   explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+
+  class DiscoveryListener;
+  /// With security, for the topics whose samples carry a vehicle id (state, velocity_command):
+  /// the writer of a sample must own its id. Otherwise empty (no check).
+  detail::OwnerCheck owner_check(const std::string& topic);
 
   template <class Msg>
   std::expected<fdds::Topic*, DdsError> topic_for() {
@@ -262,6 +298,8 @@ class Participant {
   std::atomic<int> incompatible_qos_{0};
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   std::vector<std::unique_ptr<fdds::DataWriterListener>> writer_listeners_;
+  WriterOwnership ownership_;
+  std::unique_ptr<fdds::DomainParticipantListener> discovery_listener_;
 };
 
 }  // namespace flock::dds

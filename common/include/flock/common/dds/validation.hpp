@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -24,7 +25,11 @@
 
 namespace flock::dds {
 
-enum class RejectReason { kNotFinite, kOutOfRange, kBadId, kDuplicateId };
+/// kNotOwner: with security, a state or velocity_command for a vehicle its writer's identity does not own.
+enum class RejectReason { kNotFinite, kOutOfRange, kBadId, kDuplicateId, kNotOwner };
+inline constexpr RejectReason kRejectReasons[] = {RejectReason::kNotFinite, RejectReason::kOutOfRange,
+                                                  RejectReason::kBadId, RejectReason::kDuplicateId,
+                                                  RejectReason::kNotOwner};
 std::string_view to_string(RejectReason r);
 
 /// UavState.neighbour_ids is sequence<unsigned long, 32> in idl/flock_msgs.idl.
@@ -61,7 +66,7 @@ class RejectLog {
  private:
   std::shared_ptr<spdlog::logger> log_;
   std::atomic<std::uint64_t> total_{0};
-  std::atomic<std::uint64_t> by_reason_[4]{};
+  std::atomic<std::uint64_t> by_reason_[std::size(kRejectReasons)]{};
   std::mutex mutex_;
   std::set<std::tuple<std::string, int, std::uint32_t>> logged_;
 };

@@ -30,6 +30,7 @@ struct ChildRecord {
   bool running = false;
   bool expected_exit = false;     ///< stopped or killed on purpose
   std::string last_exit;          ///< "exit 0", "signal 9", …
+  int exit_code = -1;             ///< the last exit's code; -1: running, never ran, or killed by a signal
   int starts = 0;
 };
 
@@ -38,6 +39,9 @@ class Supervisor {
   Supervisor(std::string bin_dir, std::string log_dir, std::shared_ptr<spdlog::logger> log);
   ~Supervisor();
   bool start(const ChildSpec& spec);
+  /// Starts a child and waits up to timeout_s for it to end (a tool, not a node): its exit code, or
+  /// -1 if it could not start, was killed by a signal or timed out (then it is killed).
+  int run_to_end(const ChildSpec& spec, double timeout_s);
   /// Restarts a stopped child with its original arguments.
   bool restart(const std::string& name);
   /// SIGKILL (fault injection): the exit is expected.

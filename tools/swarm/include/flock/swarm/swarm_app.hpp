@@ -8,7 +8,8 @@
 // line), summary.json (atomic; deadline_misses, samples_rejected, latency_us_p50/p99,
 // interrupted), supervisor.json (children, exits, faults), then the plots. An --out folder that
 // holds an earlier run (timeseries.csv, summary.json or supervisor.json) is refused unless
-// --force, which first deletes that run's files.
+// --force, which first deletes that run's files. --secure runs every process with its own
+// DDS-Security enclave of a throwaway keystore (docs/security.md).
 
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/dds/run_shell.hpp"
@@ -40,6 +41,9 @@ struct SwarmOptions {
   std::vector<std::string> agent_args;  ///< extra flags for every agent
   bool force = false;   ///< --out may hold an earlier run: delete its files first
   bool attach = false;  ///< monitor only: the processes run elsewhere (other hosts, by hand)
+  /// DDS-Security for a local run: a throwaway keystore (scripts/keystore.sh) in a temporary
+  /// folder, one enclave per child and one (operator) for the monitor; removed at the end.
+  bool secure = false;
 };
 
 /// Parses "T:ACTION:ID".

@@ -1,0 +1,69 @@
+#pragma once
+// DDS-Security for a participant (docs/security.md): an enclave is one process's folder of an
+// SROS2-layout keystore (scripts/keystore.sh), DIR/enclaves/NAME/{cert.pem, key.pem,
+// identity_ca.cert.pem, permissions_ca.cert.pem, governance.p7s, permissions.p7s}. check_enclave()
+// reads and verifies it before Fast DDS does, so that a missing file, an unreadable key, a
+// certificate of another CA, an expired certificate or a document signed by another permissions CA
+// is an error naming the file, not a participant that fails to start for a reason only Fast DDS's
+// log knows.
+//
+// The vehicle id is bound to the identity through partitions: the writers of an agent or the
+// leader publish in the swarm's partition and in "@v<N>", which only vehicle N's signed
+// permissions grant, and Fast DDS's access control refuses to match a remote writer whose
+// partitions its permissions do not grant. A reader then accepts a sample for vehicle N only from a
+// writer it saw in "@v<N>" (WriterOwnership).
+
+#include "flock/common/dds/error.hpp"
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include <cstdint>
+#include <expected>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace flock::dds {
+
+/// The files of an enclave, in the order check_enclave reads them.
+inline constexpr const char* kEnclaveFiles[] = {"identity_ca.cert.pem", "cert.pem", "key.pem",
+                                                 "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
+
+struct EnclaveInfo {
+  std::string subject;      ///< the certificate's subject, RFC 2253
+  std::uint32_t vehicle_id = 0;  ///< from the subject's OU "agent N" / "leader N"; 0: no vehicle
+  double valid_for_s = 0.0;  ///< seconds until the certificate expires
+};
+
+/// Verifies the enclave folder: every file present and readable, the certificate signed by the
+/// identity CA and valid now, the key the certificate's, governance and permissions signed by the
+/// permissions CA. Errors (DdsErrc::kSecurity) name the file and what is wrong with it.
+std::expected<EnclaveInfo, DdsError> check_enclave(const std::string& dir);
+
+/// Sets the builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins on `qos`, with the enclave's files.
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& dir);
+
+/// "@v<N>": vehicle N's partition; parse_vehicle_partition is its inverse (nullopt: not one).
+std::string vehicle_partition(std::uint32_t id);
+std::optional<std::uint32_t> parse_vehicle_partition(std::string_view partition);
+
+/// Which vehicle ids each remote writer may publish for, learnt from discovery (its "@v<N>"
+/// partitions). Thread-safe: discovery and reader callbacks run on different Fast DDS threads.
+class WriterOwnership {
+ public:
+  using Handle = eprosima::fastrtps::rtps::InstanceHandle_t;
+  void set(const Handle& writer, const std::vector<std::string>& partitions);
+  void remove(const Handle& writer);
+  /// True if `writer` was seen in vehicle `id`'s partition.
+  bool owns(const Handle& writer, std::uint32_t id) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<Handle, std::vector<std::uint32_t>> ids_;
+};
+
+}  // namespace flock::dds
