@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_flag("--secure", o.secure,
                "DDS-Security: a throwaway keystore for this run (deleted at the end), an enclave per process "
                "(docs/security.md)");
+  app.add_option("--keystore", o.keystore_dir,
+                 "With --secure: make the keystore in this new folder and keep it (enclaves monitor, sim, leader, "
+                 "agent-N), e.g. for flock-ctl --security DIR/enclaves/monitor");
   app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");

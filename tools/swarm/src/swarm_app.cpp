@@ -52,11 +52,22 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
 /// the folder and its private keys are deleted with this object.
 class ThrowawayKeystore {
  public:
-  static std::expected<std::unique_ptr<ThrowawayKeystore>, std::string> create(int vehicles, const std::string& log_dir,
+  /// keep_dir not empty: the keystore goes there (it must not exist yet) and is kept.
+  static std::expected<std::unique_ptr<ThrowawayKeystore>, std::string> create(int vehicles, const std::string& keep_dir,
+                                                                               const std::string& log_dir,
                                                                                const std::shared_ptr<spdlog::logger>& log) {
-    std::string pattern = (std::filesystem::temp_directory_path() / "flock-keystore-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) return std::unexpected("--secure: cannot create a temporary folder " + pattern);
-    std::unique_ptr<ThrowawayKeystore> self(new ThrowawayKeystore(pattern));
+    std::string dir = keep_dir;
+    std::error_code ec;
+    if (!dir.empty()) {
+      if (std::filesystem::exists(dir, ec)) return std::unexpected("--keystore " + dir + " exists already: give a new folder");
+      std::filesystem::create_directories(dir, ec);
+      if (ec) return std::unexpected("--keystore " + dir + ": " + ec.message());
+      dir = std::filesystem::absolute(dir).string();
+    } else {
+      dir = (std::filesystem::temp_directory_path() / "flock-keystore-XXXXXX").string();
+      if (::mkdtemp(dir.data()) == nullptr) return std::unexpected("--secure: cannot create a temporary folder " + dir);
+    }
+    std::unique_ptr<ThrowawayKeystore> self(new ThrowawayKeystore(dir, !keep_dir.empty()));
     const std::filesystem::path script = common::data_path("scripts/keystore.sh");
     Supervisor tool(script.parent_path().string(), log_dir, log);
     auto run = [&](const std::string& what, const std::vector<std::string>& args) -> std::expected<void, std::string> {
@@ -79,13 +90,14 @@ class ThrowawayKeystore {
   }
   ~ThrowawayKeystore() {
     std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
+    if (!keep_) std::filesystem::remove_all(dir_, ec);
   }
   std::string enclave(const std::string& name) const { return dir_ + "/enclaves/" + name; }
 
  private:
-  explicit ThrowawayKeystore(std::string dir) : dir_(std::move(dir)) {}
+  ThrowawayKeystore(std::string dir, bool keep) : dir_(std::move(dir)), keep_(keep) {}
   std::string dir_;
+  bool keep_;
 };
 
 std::expected<void, std::string> write_supervisor_json(const std::string& path, const Supervisor& sup,
@@ -169,6 +181,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
     if (f->id < 1 || f->id > o.vehicles) return log->error("fault '{}': no vehicle {}", t, f->id), 2;
     faults.push_back(*f);
   }
+  if (!o.keystore_dir.empty() && !o.secure) return log->error("--keystore goes with --secure"), 2;
   if (o.secure && (o.attach || !o.common.security_enclave.empty())) {
     return log->error("--secure makes a keystore for the processes flock-swarm starts: without --attach, and "
                       "without --security (an attached monitor takes --security DIR/enclaves/NAME of an operator)"),
@@ -186,7 +199,7 @@ int run_swarm(const SwarmOptions& o, dds::StopSignal& stop) {
   if (ec) return log->error("cannot create {}: {}", o.out_dir, ec.message()), 2;
   std::unique_ptr<ThrowawayKeystore> keystore;
   if (o.secure) {
-    auto made = ThrowawayKeystore::create(o.vehicles, o.out_dir + "/logs", log);
+    auto made = ThrowawayKeystore::create(o.vehicles, o.keystore_dir, o.out_dir + "/logs", log);
     if (!made) return log->error("{}", made.error()), 1;
     keystore = std::move(*made);
     dds_opts->security_enclave = keystore->enclave("monitor");
