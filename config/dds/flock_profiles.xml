@@ -19,21 +19,28 @@
         <type>SHM</type>
         <healthy_check_timeout_ms>250</healthy_check_timeout_ms>
       </transport_descriptor>
+      <!-- receiveBufferSize (every UDP transport): 1 MiB instead of the kernel's 208 KiB default (capped by net.core.rmem_max).
+           With DDS-Security on a loaded host, a full socket buffer dropped authentication handshake
+           messages (RcvbufErrors), and Fast DDS 2.9 does not recover a pair whose final handshake
+           message was lost (docs/security.md). -->
       <transport_descriptor>
         <transport_id>udp_loopback</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>120</maxInitialPeersRange>
+        <receiveBufferSize>1048576</receiveBufferSize>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_lan</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <receiveBufferSize>1048576</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_only</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <receiveBufferSize>1048576</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 
