@@ -77,7 +77,7 @@ foreach(exe flock-agent flock-leader flock-sim flock-mocap-bridge flock-tello-br
   endif()
 endforeach()
 install(DIRECTORY config/presets config/scenarios config/dds DESTINATION ${CMAKE_INSTALL_DATADIR}/flock)
-install(PROGRAMS scripts/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flock/scripts)
+install(PROGRAMS scripts/plot_run.py scripts/keystore.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/flock/scripts)
 
 if(FLOCK_BUILD_TESTS OR FLOCK_BUILD_BENCH OR FLOCK_BUILD_FUZZ)
   enable_testing()

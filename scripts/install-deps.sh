@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
-  iproute2 procps
+  iproute2 procps openssl libssl-dev
 )
 missing=()
 for p in "${packages[@]}"; do

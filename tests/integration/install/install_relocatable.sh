@@ -21,7 +21,7 @@ mkdir -p "$TMP/elsewhere"
 cmake --install "$BUILD" --prefix "$P" > "$WORK/install.log" || fail "cmake --install failed (see $WORK/install.log)"
 for f in bin/flock-swarm bin/flock-agent bin/flock-leader bin/flock-sim bin/flock-ctl bin/flock-mocap-bridge \
          bin/flock-tello-bridge bin/flock-experiment share/flock/presets/paper-tuned.conf \
-         share/flock/scenarios/paper-sim.conf share/flock/dds/flock_profiles.xml share/flock/scripts/plot_run.py; do
+         share/flock/scenarios/paper-sim.conf share/flock/dds/flock_profiles.xml share/flock/scripts/plot_run.py share/flock/scripts/keystore.sh share/flock/dds/security/governance.xml; do
   [ -e "$P/$f" ] || fail "the install has no $f"
 done
 echo "ok:   the install lays out bin/ and share/flock/{presets,scenarios,dds,scripts}"
