@@ -363,6 +363,11 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
                                     preset_.failsafe.neighbour_timeout_s);
     others.push_back(core::predict_neighbour(dds::to_core(o.state, planar), lag_s, dt_s_));
   }
+  // An airframe whose pose is published but whose state was never heard (its process is not up,
+  // or, with DDS-Security, the two never authenticated) is an obstacle at its pose, as a lost one.
+  for (const auto& [id, unseen] : unseen_airframes_locked()) {
+    if (auto obstacle = core::clique_member(unseen, self.position_m, obstacle_range_m_, planar)) others.push_back(*obstacle);
+  }
 
   core::Vec3 v = core::Vec3::Zero();
   core::Vec3 u = core::Vec3::Zero();
@@ -421,6 +426,25 @@ std::vector<core::Vec3> VehicleNode::passive_airframes_locked(double now_s, bool
     core::Vec3 position_m = known.latest_pose_position_m.value_or(known.last_state.position_m);
     if (planar) position_m.z() = 0.0;
     out.push_back(position_m);
+  }
+  for (const auto& [id, unseen] : unseen_airframes_locked()) {
+    if (core::known_on_ground(unseen)) continue;
+    core::Vec3 position_m = *unseen.latest_pose_position_m;
+    if (planar) position_m.z() = 0.0;
+    out.push_back(position_m);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::uint32_t, core::OtherVehicle>> VehicleNode::unseen_airframes_locked() const {
+  std::vector<std::pair<std::uint32_t, core::OtherVehicle>> out;
+  for (const auto& [id, position_m] : other_pose_m_) {
+    if (others_.contains(id)) continue;
+    core::OtherVehicle unseen;
+    unseen.last_state.id = static_cast<int>(id);
+    unseen.last_state.position_m = position_m;
+    unseen.latest_pose_position_m = position_m;
+    out.emplace_back(id, unseen);
   }
   return out;
 }

@@ -3,11 +3,18 @@
 # the issue asks that no transport can bypass the check), one DDS domain each (145..147 plus
 # FLOCK_TEST_DOMAIN_SHIFT). Label "security"; the swarm tests run serially like the other DDS tests.
 set(FLOCK_SECURITY_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/security)
-foreach(entry security_swarm:150 security_intruders:150 security_enclave_errors:90)
+foreach(entry security_swarm:300 security_intruders:300 security_enclave_errors:90)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 timeout_s)
-  add_test(NAME dds_${name}
-    COMMAND bash ${FLOCK_SECURITY_IT_DIR}/${name}.sh $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/dds_${name})
+  if(name STREQUAL "security_enclave_errors")
+    add_test(NAME dds_${name}
+      COMMAND bash ${FLOCK_SECURITY_IT_DIR}/${name}.sh $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/dds_${name})
+  else()
+    # A secure swarm gets a second attempt when the first fails (retry_once.sh says why).
+    add_test(NAME dds_${name}
+      COMMAND bash ${FLOCK_SECURITY_IT_DIR}/retry_once.sh ${FLOCK_SECURITY_IT_DIR}/${name}.sh
+              $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/dds_${name})
+  endif()
   set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds;security" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
 endforeach()

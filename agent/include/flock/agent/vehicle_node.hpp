@@ -10,7 +10,8 @@
 // (stamped with the pose it was computed from) and its VelocityCommand. A vehicle whose state is
 // lost stays in the clique as a stationary obstacle at its latest pose (other ids' poses are kept
 // for this), else at its last state's position, while it is within the desired distance d_t and
-// until it is known to be on the ground (core/lost_vehicles.hpp). A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
+// until it is known to be on the ground (core/lost_vehicles.hpp); so is a vehicle with a pose
+// whose state was never heard. A leader reporting HOLD (pose lost), LANDING, LANDED or EMERGENCY
 // counts as lost. Failsafe policy (architecture.md) lives here and in ModeMachine, never
 // in core. It refuses to start when another process already publishes its id, and stops writing
 // velocity commands while one is heard during its run (resuming 1 s after the other went quiet). A
@@ -33,6 +34,7 @@
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
+#include <flock/core/lost_vehicles.hpp>
 #include <flock/core/velocity_estimator.hpp>
 
 #include <atomic>
@@ -43,6 +45,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace flock::agent {
@@ -82,9 +85,11 @@ class VehicleNode {
   VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
-  /// Positions of the other airframes that cannot get out of the way: state lost, or reporting
-  /// HOLD without a pose, LANDING, EMERGENCY or WAITING; none known to be on the ground.
+  /// Positions of the other airframes that cannot get out of the way: state lost or never heard,
+  /// or reporting HOLD without a pose, LANDING, EMERGENCY or WAITING; none known to be on the ground.
   std::vector<core::Vec3> passive_airframes_locked(double now_s, bool planar) const;
+  /// The vehicles with a pose but no state ever heard, as lost vehicles at their pose.
+  std::vector<std::pair<std::uint32_t, core::OtherVehicle>> unseen_airframes_locked() const;
   void on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info);
   void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
