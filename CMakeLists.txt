@@ -20,7 +20,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # The build tree mirrors the install layout (bin/ beside share/flock/), so a binary finds its data
 # relative to itself in both (common/.../data_dir.hpp): build/share/flock/* link to the sources.
-set(FLOCK_DATA_LAYOUT "presets=config/presets" "scenarios=config/scenarios" "dds=config/dds" "scripts=scripts")
+set(FLOCK_DATA_LAYOUT "presets=config/presets" "scenarios=config/scenarios" "dds=config/dds" "scripts=scripts"
+    "view=tools/view/web")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/flock)
 foreach(entry ${FLOCK_DATA_LAYOUT})
   string(REPLACE "=" ";" pair ${entry})
@@ -68,9 +69,9 @@ if(FLOCK_DDS_ENABLED)
   add_subdirectory(leader)
 endif()
 
-# cmake --install build --prefix P: P/bin/flock-* and P/share/flock/{presets,scenarios,dds,scripts}.
+# cmake --install build --prefix P: P/bin/flock-* and P/share/flock/{presets,scenarios,dds,scripts,view}.
 include(GNUInstallDirs)
-foreach(exe flock-agent flock-leader flock-sim flock-mocap-bridge flock-tello-bridge flock-ctl flock-swarm
+foreach(exe flock-agent flock-leader flock-sim flock-mocap-bridge flock-tello-bridge flock-ctl flock-swarm flock-view
             flock-experiment)
   if(TARGET ${exe})
     install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -78,6 +79,7 @@ foreach(exe flock-agent flock-leader flock-sim flock-mocap-bridge flock-tello-br
 endforeach()
 install(DIRECTORY config/presets config/scenarios config/dds DESTINATION ${CMAKE_INSTALL_DATADIR}/flock)
 install(PROGRAMS scripts/plot_run.py scripts/keystore.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/flock/scripts)
+install(FILES tools/view/web/index.html DESTINATION ${CMAKE_INSTALL_DATADIR}/flock/view)
 
 if(FLOCK_BUILD_TESTS OR FLOCK_BUILD_BENCH OR FLOCK_BUILD_FUZZ)
   enable_testing()

@@ -3,12 +3,12 @@
 set -euo pipefail
 packages=(
   build-essential cmake g++ git pkg-config
-  libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libwebsocketpp-dev libasio-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-websockets chromium curl
   iproute2 procps openssl libssl-dev
 )
 missing=()

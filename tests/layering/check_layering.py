@@ -57,9 +57,9 @@ PARTS = {
     "agent":       (["agent"], ["flock/agent/"], ["flock_vehicle_node", "flock::vehicle_node", "flock-agent"],
                     ["core", "common", "idl", "dds", "app", "failsafe"]),
     "leader":      (["leader"], [], ["flock-leader"], ["core", "common", "idl", "dds", "app", "failsafe", "agent"]),
-    "tools":       (["tools"], ["flock/experiment/", "flock/swarm/", "flock/ctl/"],
+    "tools":       (["tools"], ["flock/experiment/", "flock/swarm/", "flock/ctl/", "flock/view/"],
                     ["flock_experiment", "flock::experiment", "flock-experiment", "flock-ctl", "flock_swarm",
-                     "flock::swarm", "flock-swarm"],
+                     "flock::swarm", "flock-swarm", "flock_view", "flock::view", "flock_view_ws", "flock-view"],
                     ["core", "common", "udp", "idl", "dds", "app", "failsafe", "sim_models"]),
 }
 # CMake files that define targets of several parts: the target decides the part there.

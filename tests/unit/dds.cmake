@@ -19,3 +19,10 @@ if(TARGET flock_swarm)
   target_link_libraries(flock_swarm_unit_tests PRIVATE flock::swarm GTest::gtest_main)
   gtest_discover_tests(flock_swarm_unit_tests PROPERTIES LABELS "unit;dds")
 endif()
+
+# flock-view's frames (tools/view): JSON for the page and for Foxglove.
+if(TARGET flock_view)
+  add_executable(flock_view_unit_tests ${CMAKE_CURRENT_LIST_DIR}/view/frames_test.cpp)
+  target_link_libraries(flock_view_unit_tests PRIVATE flock::view GTest::gtest_main)
+  gtest_discover_tests(flock_view_unit_tests PROPERTIES LABELS "unit")
+endif()

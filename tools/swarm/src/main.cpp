@@ -28,11 +28,15 @@ int main(int argc, char** argv) {
                  "With --secure: make the keystore in this new folder and keep it (enclaves monitor, sim, leader, "
                  "agent-N), e.g. for flock-ctl --security DIR/enclaves/monitor");
   app.add_flag("--force", o.force, "--out may hold an earlier run: delete its files first");
+  bool view = false;
+  app.add_flag("--view", view, "Start flock-view beside the run and print its URL (http://127.0.0.1:8765/)");
+  app.add_option("--view-port", o.view_port, "Port of --view (default 8765)")->check(CLI::Range(1, 65535));
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
   if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
   flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::app::install_stop_handlers(stop);  // before any thread
   o.plot = !no_plot;
+  if (view && o.view_port == 0) o.view_port = 8765;
   return flock::swarm::run_swarm(o, stop);
 }

@@ -78,7 +78,7 @@ class ThrowawayKeystore {
       return {};
     };
     if (auto ok = run("create", {"create", self->dir_}); !ok) return std::unexpected(ok.error());
-    std::vector<std::pair<std::string, std::vector<std::string>>> enclaves{{"monitor", {"operator"}}, {"sim", {"sim"}},
+    std::vector<std::pair<std::string, std::vector<std::string>>> enclaves{{"monitor", {"operator"}}, {"view", {"operator"}}, {"sim", {"sim"}},
                                                                            {"leader", {"leader", "--id", "1"}}};
     for (int id = 2; id <= vehicles; ++id) enclaves.push_back({vehicle_name(id), {"agent", "--id", std::to_string(id)}});
     for (const auto& [name, role] : enclaves) {
@@ -228,6 +228,13 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
 
   Supervisor sup(o.bin_dir.empty() ? self_dir() : o.bin_dir, o.out_dir + "/logs", log);
   const std::string status_dir = o.out_dir + "/status/";
+  if (o.view_port > 0) {
+    ChildSpec view = child("view", "flock-view");
+    view.args.insert(view.args.end(), {"--port", std::to_string(o.view_port)});
+    if (!sup.start(view)) return 1;
+    std::printf("flock-view: http://127.0.0.1:%d/ (Foxglove: ws://127.0.0.1:%d)\n", o.view_port, o.view_port);
+    std::fflush(stdout);
+  }
   if (!o.attach) {
     ChildSpec sim = child("sim", "flock-sim");
     // One insert of std::strings: a range-for over {"…", to_string(…).c_str()} read the

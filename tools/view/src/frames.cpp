@@ -1,5 +1,7 @@
 #include "flock/view/frames.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace flock::view {

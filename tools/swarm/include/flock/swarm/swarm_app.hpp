@@ -44,6 +44,7 @@ struct SwarmOptions {
   /// DDS-Security for a local run: a throwaway keystore (scripts/keystore.sh) in a temporary
   /// folder, one enclave per child and one (operator) for the monitor; removed at the end.
   bool secure = false;
+  int view_port = 0;  ///< > 0: start flock-view beside the run on this port (loopback)
   std::string keystore_dir;  ///< with secure: make the keystore here (a new folder) and keep it; empty: a temporary one
 };
 

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# flock-view beside a 5-vehicle swarm (flock-swarm --view, issue 15):
+#  - the page is served at / (self-contained: no http(s) URL to fetch), 404 elsewhere;
+#  - a plain WebSocket client gets the hello (d_t, the leader's path) and frames whose vehicle
+#    count and modes match the swarm's own status files;
+#  - a Foxglove client (subprotocol foxglove.websocket.v1) gets serverInfo and advertise,
+#    subscribes, and receives binary messageData: a foxglove.SceneUpdate with one entity per
+#    vehicle, and the metrics;
+#  - a real browser (Debian's chromium, headless) loads the page, draws every vehicle and the
+#    order chart (read from the page's own state in the DOM), and takes a screenshot.
+source "$(dirname "$0")/../dds/lib.sh"
+DOM=$((148 + DOMAIN_SHIFT))
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+PORT=$("$PY" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 40 --out "$WORK/run" --domain "$DOM" --swarm it-view \
+  --no-plot --view --view-port "$PORT" > "$WORK/swarm.out" 2>&1 &
+PIDS+=($!)
+SWARM=$!
+grep_wait() {  # grep_wait PATTERN FILE SECONDS
+  local end=$((SECONDS + $3))
+  until grep -q "$1" "$2" 2>/dev/null; do [ $SECONDS -lt $end ] || fail "waited $3 s for '$1' in $(basename "$2")"; sleep 0.2; done
+}
+grep_wait "flock-view: http://127.0.0.1:$PORT/" "$WORK/swarm.out" 30
+echo "ok:   flock-swarm --view printed the URL"
+grep_wait "^t= *8.0 s" "$WORK/swarm.out" 90
+
+curl -sf "http://127.0.0.1:$PORT/" > "$WORK/page.html" || fail "GET / failed"
+grep -q "<canvas id=\"plan\"" "$WORK/page.html" || fail "the page has no plan view"
+! grep -Eq "(src|href)=\"(https?:)?//" "$WORK/page.html" || fail "the page loads something from elsewhere"
+[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$PORT/nothing")" = 404 ] || fail "GET /nothing was not 404"
+echo "ok:   the page is served at / (self-contained), 404 elsewhere"
+
+"$PY" - "$PORT" "$WORK" <<'PYCLIENT' || fail "WebSocket clients"
+import asyncio, json, struct, sys
+import websockets
+port, work = sys.argv[1], sys.argv[2]
+url = f"ws://127.0.0.1:{port}/"
+async def plain():
+    async with websockets.connect(url) as ws:
+        hello = json.loads(await asyncio.wait_for(ws.recv(), 10))
+        assert hello["type"] == "hello" and abs(hello["desired_distance_m"] - 0.5165) < 1e-3, hello
+        assert len(hello["leader_path_m"]) > 10, "no leader path"
+        frames = [json.loads(await asyncio.wait_for(ws.recv(), 10)) for _ in range(10)]
+    f = frames[-1]
+    json.dump(f, open(f"{work}/frame.json", "w"))
+    assert all(x["type"] == "frame" for x in frames)
+    ts = [x["t_s"] for x in frames]
+    assert all(b > a for a, b in zip(ts, ts[1:])), "frames not in order"
+    rate = (len(ts) - 1) / (ts[-1] - ts[0])
+    assert 8 <= rate <= 25, f"{rate:.1f} frames/s"
+    print(f"ok:   plain client: hello, then frames at {rate:.1f}/s with {len(f['vehicles'])} vehicles")
+async def foxglove():
+    async with websockets.connect(url, subprotocols=["foxglove.websocket.v1"]) as ws:
+        assert ws.subprotocol == "foxglove.websocket.v1"
+        info = json.loads(await asyncio.wait_for(ws.recv(), 10))
+        adv = json.loads(await asyncio.wait_for(ws.recv(), 10))
+        assert info["op"] == "serverInfo" and "json" in info["supportedEncodings"], info
+        assert adv["op"] == "advertise"
+        by_topic = {c["topic"]: c for c in adv["channels"]}
+        scene, metrics = by_topic["/flock/scene"], by_topic["/flock/metrics"]
+        assert scene["schemaName"] == "foxglove.SceneUpdate" and scene["encoding"] == "json"
+        await ws.send(json.dumps({"op": "subscribe", "subscriptions": [{"id": 11, "channelId": scene["id"]},
+                                                                      {"id": 12, "channelId": metrics["id"]}]}))
+        got = {}
+        while len(got) < 2:
+            m = await asyncio.wait_for(ws.recv(), 10)
+            assert isinstance(m, bytes) and m[0] == 0x01, "not a messageData frame"
+            sub, stamp_ns = struct.unpack_from("<IQ", m, 1)
+            assert stamp_ns > 1.6e18, "timestamp is not wall-clock ns"
+            got[sub] = json.loads(m[13:])
+        ids = sorted(e["id"] for e in got[11]["entities"])
+        assert ids == [f"vehicle-{i}" for i in range(1, 6)], ids
+        assert all(len(e["spheres"]) == 1 for e in got[11]["entities"])
+        assert got[12]["vehicles"] == 5 and 0.0 <= got[12]["order"] <= 1.0, got[12]
+        await ws.send(json.dumps({"op": "unsubscribe", "subscriptionIds": [11, 12]}))
+    print(f"ok:   Foxglove client: serverInfo, advertise, SceneUpdate with {len(ids)} entities, metrics")
+asyncio.run(plain())
+asyncio.run(foxglove())
+PYCLIENT
+check 'len(json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == 5' "the view shows the 5 vehicles"
+check 'sorted(v["mode"] for v in json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == sorted(st(n)["mode"] for n in ["leader", "agent-2", "agent-3", "agent-4", "agent-5"])' \
+  "… in the modes their own status files report"
+
+CHROME=$(command -v chromium || true)
+if [ -z "$CHROME" ]; then
+  echo "skip: no chromium for the browser check (scripts/install-deps.sh installs it)"
+else
+  # --virtual-time-budget lets the page run its script (the WebSocket and the frames) before the DOM is read.
+  flags=(--headless --no-sandbox --disable-gpu --disable-dev-shm-usage --user-data-dir="$WORK/chromium" --virtual-time-budget=8000)
+  timeout 90 "$CHROME" "${flags[@]}" --dump-dom "http://127.0.0.1:$PORT/" > "$WORK/dom.html" 2> "$WORK/chromium.log" || true
+  timeout 90 "$CHROME" "${flags[@]}" --window-size=1400,900 --screenshot="$WORK/view.png" "http://127.0.0.1:$PORT/" \
+    >> "$WORK/chromium.log" 2>&1 || true
+  "$PY" - "$WORK/dom.html" <<'PYDOM' || fail "the browser did not draw the swarm (see $WORK/dom.html)"
+import html, json, re, sys
+m = re.search(r'<pre id="state">([^<]*)</pre>', open(sys.argv[1]).read())
+assert m, "no #state element"
+state = json.loads(html.unescape(m.group(1)))
+assert state["vehicles"] == 5 and sorted(state["ids"]) == [1, 2, 3, 4, 5], state
+assert state["orderPoints"] >= 2, state
+assert sum(state["modes"].values()) == 5, state
+print(f"ok:   chromium drew {state['vehicles']} vehicles ({state['modes']}), {state['orderPoints']} order points")
+PYDOM
+  [ -s "$WORK/view.png" ] || fail "no screenshot"
+  echo "ok:   screenshot $WORK/view.png ($(stat -c %s "$WORK/view.png") bytes)"
+fi
+wait "$SWARM" || fail "flock-swarm exited $?"
+check 'any(c["name"] == "view" and c["last_exit"] == "exit 0" for c in sup["children"])' "flock-view ended cleanly with the run"
+check 's["unsafe_steps"] == 0' "no unsafe step"
