@@ -34,13 +34,23 @@ extern char** environ;
 namespace flock {
 namespace {
 
+namespace fdds = eprosima::fastdds::dds;
+
 constexpr std::uint32_t kLoopback = 0x7F000001;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int test_domain() { return 150 + static_cast<int>(::getpid() % 80); }
+// A domain of 150..232 (the last with Fast DDS's default port mapping) per process, moved by
+// FLOCK_TEST_DOMAIN_SHIFT as every DDS test is, and a swarm name of its own: two runs that land on
+// one domain still never hear each other.
+int test_domain() {
+  const char* shift = std::getenv("FLOCK_TEST_DOMAIN_SHIFT");
+  const int s = shift != nullptr ? std::atoi(shift) : 0;
+  return 150 + (s + static_cast<int>(::getpid() % 40)) % 83;
+}
+std::string test_swarm() { return "bridges-test-" + std::to_string(::getpid()); }
 
 std::vector<std::byte> read_testdata(const std::string& name) {
   const char* env = std::getenv("FLOCK_TESTDATA_DIR");
@@ -65,6 +75,13 @@ class Child {
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
   [[nodiscard]] bool started() const { return pid_ > 0; }
+  /// SIGKILL (no shutdown at all, as a crash), and reaped.
+  void kill_now() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
   /// SIGTERM, wait up to 5 s, then SIGKILL. Returns the exit status (or -1).
   int stop() {
     if (pid_ <= 0) return status_;
@@ -92,7 +109,7 @@ class Child {
 std::unique_ptr<dds::Participant> participant(const std::string& name) {
   dds::ParticipantOptions o;
   o.domain_id = test_domain();
-  o.swarm = "bridges-test";
+  o.swarm = test_swarm();
   o.node_name = name;
   auto p = dds::Participant::create(o);
   if (!p) ADD_FAILURE() << p.error().message;
@@ -100,7 +117,7 @@ std::unique_ptr<dds::Participant> participant(const std::string& name) {
 }
 
 std::vector<std::string> common_flags() {
-  return {"--domain", std::to_string(test_domain()), "--swarm", "bridges-test", "--log-level", "warn"};
+  return {"--domain", std::to_string(test_domain()), "--swarm", test_swarm(), "--log-level", "warn"};
 }
 
 // The capture as frame k of a live stream: Motive advances the frame number and the timestamp
@@ -200,9 +217,20 @@ class FakeTello {
     std::lock_guard lock(mutex_);
     return heard_;
   }
-  [[nodiscard]] bool has(std::string_view text) {
+  /// Whether `text` was heard at index `from` (of heard()) or later.
+  [[nodiscard]] bool has(std::string_view text, std::size_t from = 0) {
     const auto h = heard();
-    return std::find(h.begin(), h.end(), text) != h.end();
+    return from < h.size() && std::find(h.begin() + static_cast<std::ptrdiff_t>(from), h.end(), text) != h.end();
+  }
+  /// Whether `then` was heard after the first `first`.
+  [[nodiscard]] bool has_after(std::string_view first, std::string_view then) {
+    const auto h = heard();
+    const auto f = std::find(h.begin(), h.end(), first);
+    return f != h.end() && std::find(f, h.end(), then) != h.end();
+  }
+  [[nodiscard]] std::size_t count() {
+    std::lock_guard lock(mutex_);
+    return heard_.size();
   }
   [[nodiscard]] std::uint16_t port() const { return sock_.local_endpoint().port; }
 
@@ -269,8 +297,9 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   const double end = now_s() + 20.0;
   double next_takeoff_s = 0.0;
   // The mission reader is volatile: a TAKEOFF written before the bridge matched is not replayed,
-  // so it is re-sent until the drone hears it, and the velocity commands flow until rc follows.
-  while (now_s() < end && !(took_off && tello.has("rc 50 0 0 0"))) {
+  // so it is re-sent until the drone hears it, and the velocity commands flow until rc follows
+  // after the takeoff (the bridge hovers the drone as it takes off).
+  while (now_s() < end && !(took_off && tello.has_after("takeoff", "rc 50 0 0 0"))) {
     if (!took_off && now_s() >= next_takeoff_s) {
       // A re-sent mission is a new one: the next seq of this writer (a repeated seq is a duplicate).
       takeoff.seq(takeoff.seq() + 1);
@@ -284,7 +313,10 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_TRUE(took_off) << "no takeoff within 20 s";
-  ASSERT_TRUE(tello.has("rc 50 0 0 0")) << "no rc 50 0 0 0 within 20 s";
+  ASSERT_TRUE(tello.has_after("takeoff", "rc 50 0 0 0")) << "no rc 50 0 0 0 after the takeoff within 20 s";
+  // From here on no velocity command: what the drone hears from heard()[stalled_at] on is the
+  // bridge's reaction to the silence.
+  const std::size_t stalled_at = tello.count();
   const double silent_from = now_s();
   while (now_s() < silent_from + 3.0 && !tello.has("land")) {
     (void)pose.write(p);
@@ -299,10 +331,21 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   EXPECT_EQ(heard[1], "command");
   EXPECT_EQ(heard[2], "rc 0 0 0 0") << "and again once SDK mode is acknowledged";
   EXPECT_EQ(heard[3], "speed 50");
-  const auto takeoff_sent = std::find(heard.begin(), heard.end(), "takeoff");
-  ASSERT_NE(takeoff_sent, heard.end());
-  EXPECT_NE(std::find(takeoff_sent, heard.end(), "rc 0 0 0 0"), heard.end()) << "watchdog hover after the commands stopped";
-  EXPECT_TRUE(tello.has("land")) << "watchdog land 1 s after the commands stopped";
+  ASSERT_NE(std::find(heard.begin(), heard.end(), "takeoff"), heard.end());
+  // The hover rc is sent at start-up and at the takeoff too, so only what came after the commands
+  // stopped counts: the drone flew a non-zero rc when they stopped, then heard the hover rc, then
+  // `land`.
+  ASSERT_LE(stalled_at, heard.size());
+  const auto stall = heard.begin() + static_cast<std::ptrdiff_t>(stalled_at);
+  const auto is_rc = [](const std::string& t) { return t.starts_with("rc "); };
+  const auto last_rc = std::find_if(std::make_reverse_iterator(stall), heard.rend(), is_rc);
+  ASSERT_NE(last_rc, heard.rend()) << "no rc before the commands stopped";
+  EXPECT_EQ(*last_rc, "rc 50 0 0 0") << "the drone flew the command when the commands stopped";
+  const auto hover = std::find(stall, heard.end(), "rc 0 0 0 0");
+  const auto land = std::find(stall, heard.end(), "land");
+  EXPECT_NE(hover, heard.end()) << "watchdog hover after the commands stopped";
+  EXPECT_NE(land, heard.end()) << "watchdog land 1 s after the commands stopped";
+  EXPECT_LT(hover, land) << "the hover comes before the land";
   EXPECT_DOUBLE_EQ(battery.load(), 83.0);
   EXPECT_EQ(sut.stop(), 0);
 }
@@ -314,8 +357,13 @@ namespace flock {
 namespace {
 
 TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
-  // The mission topic is reliable and transient-local: a bridge started later still receives the
-  // last TAKEOFF. One stamped a minute ago must not make the drone take off.
+  // The mission topic is reliable and transient-local, and the writer below stays alive: its
+  // TAKEOFF, flown by a first bridge, is still in its history when a restarted bridge's mission
+  // reader matches. A reader that asked for history would get it at once; the bridge reads
+  // missions without history, so the restarted bridge must not make the drone take off again.
+  // Evidence that it could have: its mission reader matched this writer (the writer's matched
+  // count went up), it shook hands with the drone and flew rc, and a new TAKEOFF from the same
+  // writer does reach the drone.
   FakeTello tello;
   std::uint16_t state_port = 0;
   {
@@ -325,23 +373,67 @@ TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
   auto dds = participant("bridges-test-stale");
   ASSERT_TRUE(dds);
   auto mission = dds->make_writer<msg::MissionCommand>().value();
-  msg::MissionCommand takeoff;
-  takeoff.target_id(0);
-  takeoff.kind(msg::MISSION_TAKEOFF);
-  takeoff.stamp_ns(dds::wall_now_ns() - 60'000'000'000LL);
-  ASSERT_TRUE(mission.write(takeoff));
+  auto matched = [&] {
+    fdds::PublicationMatchedStatus st;
+    mission.raw()->get_publication_matched_status(st);
+    return st;
+  };
   auto sut_args = std::vector<std::string>{FLOCK_TELLO_BRIDGE_EXE, "--drone", "2=127.0.0.2", "--tello-port",
                                            std::to_string(tello.port()), "--state-port", std::to_string(state_port),
                                            "--local-ip", "127.0.0.1"};
   for (auto& f : common_flags()) sut_args.push_back(f);
+  std::atomic<bool> done{false};
+  std::jthread fake([&] {
+    while (!done) tello.pump();
+  });
+  struct StopFake {
+    std::atomic<bool>& done;
+    ~StopFake() { done = true; }
+  } stop_fake{done};
+  // until(PRED, S): polls PRED every 10 ms for up to S seconds (a loaded machine gets them all).
+  const auto until = [](auto pred, double s) {
+    for (const double end = now_s() + s; !pred() && now_s() < end;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return pred();
+  };
+  msg::MissionCommand takeoff;
+  takeoff.target_id(0);
+  takeoff.kind(msg::MISSION_TAKEOFF);
 
+  {  // The first bridge takes off on the writer's TAKEOFF, then dies without a word.
+    Child first(sut_args);
+    ASSERT_TRUE(first.started());
+    ASSERT_TRUE(until([&] { return matched().current_count >= 1; }, 20.0)) << "the first bridge's mission reader never matched";
+    takeoff.seq(1);
+    takeoff.stamp_ns(dds::wall_now_ns());
+    ASSERT_TRUE(mission.write(takeoff));
+    ASSERT_TRUE(until([&] { return tello.has("takeoff"); }, 10.0)) << "the first bridge did not fly the TAKEOFF";
+    first.kill_now();
+  }
+
+  const int readers_before = matched().total_count;
+  const std::size_t restarted_at = tello.count();
   Child sut(sut_args);
   ASSERT_TRUE(sut.started());
-  const double end = now_s() + 3.0;
-  while (now_s() < end) tello.pump();
+  ASSERT_TRUE(until([&] { return matched().total_count > readers_before; }, 20.0))
+      << "the restarted bridge's mission reader never matched the writer that holds the old TAKEOFF";
+  ASSERT_TRUE(until([&] { return tello.has("command", restarted_at); }, 10.0)) << "the restarted bridge never shook hands";
+  const auto rc_after_handshake = [&] {
+    const auto h = tello.heard();
+    const auto hs = std::find(h.begin() + static_cast<std::ptrdiff_t>(restarted_at), h.end(), "command");
+    return hs != h.end() && std::any_of(hs, h.end(), [](const std::string& t) { return t.starts_with("rc "); });
+  };
+  ASSERT_TRUE(until(rc_after_handshake, 10.0)) << "the restarted bridge sent no rc after its handshake";
+  // A reader with history gets it when it matches; 2 s more is ample for it to reach the drone.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  EXPECT_FALSE(tello.has("takeoff", restarted_at)) << "the restarted bridge replayed the old TAKEOFF";
 
-  EXPECT_TRUE(tello.has("command")) << "the bridge ran and shook hands";
-  EXPECT_FALSE(tello.has("takeoff"));
+  // The same writer's next TAKEOFF is flown: the restarted bridge's mission path was live.
+  takeoff.seq(2);
+  takeoff.stamp_ns(dds::wall_now_ns());
+  ASSERT_TRUE(mission.write(takeoff));
+  EXPECT_TRUE(until([&] { return tello.has("takeoff", restarted_at); }, 10.0))
+      << "the restarted bridge did not fly a new TAKEOFF either: the check above proves nothing";
+  done = true;
 }
 
 }  // namespace
