@@ -13,9 +13,29 @@ namespace {
 
 constexpr std::uint32_t kLoopback = 0x7F000001;
 
-double now_s() {
+// Two clocks. The client's: a fake one the test advances (NatNetClient takes the time as an
+// argument), so when CONNECT and KEEPALIVE are due is decided by the test, not by how fast a loaded
+// machine runs the loop. Steps of 1/64 s and periods of 1/16 s are exact in binary, so the counts
+// below are exact. The wall clock only bounds how long a test waits for datagrams on loopback.
+struct FakeClock {
+  double t = 1000.0;
+  double advance(double dt) { return t += dt; }
+};
+constexpr double kStepS = 1.0 / 64;
+constexpr double kPeriodS = 1.0 / 16;
+
+double wall_s() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+/// Polls `pred` (which may poll the client and pump the fake Motive) for up to 5 s of wall clock.
+template <class Pred>
+bool within_5_s(Pred pred) {
+  for (const double end = wall_s() + 5.0; wall_s() < end;) {
+    if (pred()) return true;
+  }
+  return pred();
 }
 
 std::uint16_t message_id(std::span<const std::byte> d) {
@@ -63,23 +83,24 @@ NatNetClientConfig unicast_config(std::uint16_t server_port) {
   c.local_ip = "127.0.0.1";
   c.command_port = server_port;
   c.unicast = true;
-  c.connect_retry_s = 0.05;
-  c.keepalive_period_s = 0.05;
+  c.connect_retry_s = kPeriodS;
+  c.keepalive_period_s = kPeriodS;
   return c;
 }
 
 TEST(NatNetClientLoopback, UnicastConnectsReadsServerInfoThenFrames) {
   FakeMotive motive;
   auto sut = NatNetClient::create(unicast_config(motive.port())).value();
+  FakeClock clock;
   std::vector<FrameOfData> frames;
-  const double start = now_s();
 
-  while (now_s() - start < 2.0 && frames.size() < 3) {
-    auto polled = sut.poll(now_s(), 5).value();
+  EXPECT_TRUE(within_5_s([&] {
+    auto polled = sut.poll(clock.advance(kStepS), 5).value();
     for (auto& f : polled.frames) frames.push_back(std::move(f));
     motive.pump();
     if (sut.server_info()) motive.send_frame();
-  }
+    return frames.size() >= 3;
+  }));
 
   EXPECT_EQ(motive.connect_bytes, 268U);
   ASSERT_TRUE(sut.server_info().has_value());
@@ -93,29 +114,51 @@ TEST(NatNetClientLoopback, UnicastConnectsReadsServerInfoThenFrames) {
 TEST(NatNetClientLoopback, UnicastSendsKeepAlivesAfterConnecting) {
   FakeMotive motive;
   auto sut = NatNetClient::create(unicast_config(motive.port())).value();
-  const double start = now_s();
+  FakeClock clock;
 
-  while (now_s() - start < 0.5) {
-    (void)sut.poll(now_s(), 5).value();
+  // The clock stands still until SERVERINFO is back: one CONNECT, however long that takes.
+  ASSERT_TRUE(within_5_s([&] {
+    (void)sut.poll(clock.t, 5).value();
     motive.pump();
+    return sut.server_info().has_value();
+  })) << "no SERVERINFO";
+  // Then 0.5 s of client time in steps of 1/64 s: KEEPALIVE at +0, +1/16, ..., +8/16 s = 9 of
+  // them (hand count), and no CONNECT (it would be due every 1/16 s without SERVERINFO).
+  for (int k = 0; k <= 32; ++k) {
+    (void)sut.poll(clock.t, 0).value();
+    motive.pump();
+    clock.advance(kStepS);
   }
+  EXPECT_TRUE(within_5_s([&] {
+    motive.pump();
+    return motive.count(10) >= 9;
+  }));
 
+  EXPECT_EQ(sut.stats().keepalives_sent, 9U);
+  EXPECT_EQ(motive.count(10), 9U) << "KEEPALIVE every 1/16 s for 0.5 s";
+  EXPECT_EQ(sut.stats().connects_sent, 1U);
   EXPECT_EQ(motive.count(0), 1U) << "one CONNECT once SERVERINFO came back";
-  EXPECT_GE(motive.count(10), 5U) << "KEEPALIVE every 50 ms for 0.5 s";
 }
 
 TEST(NatNetClientLoopback, ConnectIsRetriedWhileTheServerIsSilent) {
   FakeMotive motive;
   motive.answer_connect = false;
   auto sut = NatNetClient::create(unicast_config(motive.port())).value();
-  const double start = now_s();
+  FakeClock clock;
 
-  while (now_s() - start < 0.3) {
-    (void)sut.poll(now_s(), 5).value();
+  // 0.25 s of client time in steps of 1/64 s: CONNECT at +0, +1/16, ..., +4/16 s = 5 (hand count).
+  for (int k = 0; k <= 16; ++k) {
+    (void)sut.poll(clock.t, 0).value();
     motive.pump();
+    clock.advance(kStepS);
   }
+  EXPECT_TRUE(within_5_s([&] {
+    motive.pump();
+    return motive.count(0) >= 5;
+  }));
 
-  EXPECT_GE(motive.count(0), 4U);
+  EXPECT_EQ(sut.stats().connects_sent, 5U);
+  EXPECT_EQ(motive.count(0), 5U);
   EXPECT_EQ(motive.count(10), 0U) << "no KEEPALIVE before SERVERINFO";
   EXPECT_FALSE(sut.server_info().has_value());
 }
@@ -124,21 +167,23 @@ TEST(NatNetClientLoopback, DatagramsFromAForeignAddressAreDropped) {
   FakeMotive motive;
   auto sut = NatNetClient::create(unicast_config(motive.port())).value();
   auto stranger = udp::UdpSocket::open(udp::Endpoint{0x7F000005, 0}).value();
+  FakeClock clock;
   std::size_t frames = 0;
-  const double start = now_s();
 
-  while (now_s() - start < 0.5) {
-    auto polled = sut.poll(now_s(), 5).value();
+  // A stranger answers in the fake Motive's place until the client has dropped 10 of its datagrams.
+  EXPECT_TRUE(within_5_s([&] {
+    auto polled = sut.poll(clock.advance(kStepS), 5).value();
     frames += polled.frames.size();
     motive.pump();
     if (motive.client.port != 0) {
       (void)stranger.send_to(test::read_file("serverinfo_packet_v3.bin"), motive.client);
       (void)stranger.send_to(test::read_file("mocapframe_packet_v3.bin"), motive.client);
     }
-  }
+    return sut.stats().foreign_datagrams >= 10;
+  }));
 
   EXPECT_EQ(frames, 0U) << "the fake Motive never sent a frame";
-  EXPECT_GT(sut.stats().foreign_datagrams, 0U);
+  EXPECT_GE(sut.stats().foreign_datagrams, 10U);
   EXPECT_EQ(sut.stats().last_foreign_source.address, 0x7F000005U);
 }
 
@@ -148,16 +193,18 @@ TEST(NatNetClientLoopback, VersionOverrideParsesFramesWithoutServerInfo) {
   auto config = unicast_config(motive.port());
   config.version_override = Version{3, 0, 0, 0};
   auto sut = NatNetClient::create(config).value();
+  FakeClock clock;
   std::size_t frames = 0;
-  const double start = now_s();
 
-  while (now_s() - start < 1.0 && frames == 0) {
-    frames += sut.poll(now_s(), 5).value().frames.size();
+  EXPECT_TRUE(within_5_s([&] {
+    frames += sut.poll(clock.advance(kStepS), 5).value().frames.size();
     motive.pump();
     if (motive.client.port != 0) motive.send_frame();
-  }
+    return frames >= 1;
+  }));
 
   EXPECT_GE(frames, 1U);
+  EXPECT_FALSE(sut.server_info().has_value());
 }
 
 TEST(NatNetClientLoopback, MulticastFramesArriveOnTheJoinedGroup) {
@@ -179,15 +226,16 @@ TEST(NatNetClientLoopback, MulticastFramesArriveOnTheJoinedGroup) {
   auto sender = udp::UdpSocket::open(udp::Endpoint{kLoopback, 0}).value();
   ASSERT_TRUE(sender.set_multicast_sender(kLoopback, true).has_value());
   const udp::Endpoint group{udp::parse_ipv4("239.255.42.99").value(), data_port};
+  FakeClock clock;
   std::size_t frames = 0;
-  const double start = now_s();
 
-  while (now_s() - start < 1.0 && frames < 2) {
-    frames += created->poll(now_s(), 5).value().frames.size();
+  EXPECT_TRUE(within_5_s([&] {
+    frames += created->poll(clock.advance(kStepS), 5).value().frames.size();
     motive.pump();
     // Multicast frames come from the server's address (127.0.0.1 here), like Motive's port 1511.
     if (created->server_info()) (void)sender.send_to(test::read_file("mocapframe_packet_v3.bin"), group);
-  }
+    return frames >= 2;
+  }));
 
   EXPECT_GE(frames, 2U);
 }
