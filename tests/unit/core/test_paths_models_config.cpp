@@ -2,6 +2,7 @@
 #include "flock/common/config.hpp"
 #include "flock/core/leader_path.hpp"
 #include "flock/sim/vehicle_model.hpp"
+#include "../scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -202,10 +203,8 @@ TEST(Config, AltitudeMustBeAboveTheFloorAndBelowTenMetres) {
 }
 
 TEST(Config, WaypointFileLargerThanOneMebibyteIsRefused) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("flock-wp-" + std::to_string(::getpid()) + "-" +
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir scratch("wp");
+  const auto& dir = scratch.path();
   {
     std::ofstream big(dir / "big.txt");
     for (int i = 0; i < 120000; ++i) big << "0.0 0.0 # padding\n";  // 2.1 MB of valid lines
@@ -213,7 +212,6 @@ TEST(Config, WaypointFileLargerThanOneMebibyteIsRefused) {
   const std::string text = "[path]\nkind = waypoints\nwaypoints_file = " + (dir / "big.txt").string() + "\n";
   const auto table = config::parse_config_text(text, (dir / "p.conf").string()).value();
   const auto sut = config::preset_from_table(table, "p", (dir / "p.conf").string());
-  std::filesystem::remove_all(dir);
   ASSERT_FALSE(sut.has_value());
   EXPECT_NE(sut.error().message.find("is larger than 1048576 bytes"), std::string::npos) << sut.error().message;
 }

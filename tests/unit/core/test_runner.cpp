@@ -2,6 +2,7 @@
 #include "flock/common/run_recorder.hpp"
 #include "flock/common/flight_setup.hpp"
 #include "flock/experiment/experiment.hpp"
+#include "../scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -70,8 +71,8 @@ std::string slurp(const std::filesystem::path& p) {
 TEST(Experiment, SameSeedGivesTheSameSummaryByteForByte) {
   auto preset = config::load_preset("paper-tuned", "paper-sim").value();
   preset.scenario.duration_s = 20;
-  const auto dir = std::filesystem::temp_directory_path() / "flock-determinism";
-  std::filesystem::remove_all(dir);
+  const test::ScratchDir scratch("determinism");
+  const auto& dir = scratch.path();
   auto write = [&](unsigned seed, const std::string& name) {
     auto rec = experiment::run(preset, {"mrf", seed, false, 1});
     EXPECT_TRUE(rec.has_value());

@@ -3,6 +3,7 @@
 // supervising parent is already gone stops at once, and the systemd notify protocol.
 
 #include "flock/common/dds/run_shell.hpp"
+#include "../scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -65,8 +66,8 @@ TEST(RunShell, AProcessWhoseSupervisorLivesRuns) {
 }
 
 TEST(RunShell, SdNotifySendsOneDatagramToNotifySocket) {
-  const auto path = std::filesystem::temp_directory_path() / ("flock-notify-" + std::to_string(::getpid()));
-  std::filesystem::remove(path);
+  const test::ScratchDir scratch("notify");
+  const auto path = scratch.path() / "notify.sock";
   const int fd = ::socket(AF_UNIX, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);
   sockaddr_un addr{};
@@ -83,7 +84,6 @@ TEST(RunShell, SdNotifySendsOneDatagramToNotifySocket) {
   ::unsetenv("NOTIFY_SOCKET");
   EXPECT_FALSE(sd_notify("WATCHDOG=1"));
   ::close(fd);
-  std::filesystem::remove(path);
 }
 
 TEST(RunShell, SdWatchdogPeriodIsWatchdogUsecForThisProcessOnly) {

@@ -5,6 +5,7 @@
 
 #include "flock/common/dds/run_shell.hpp"
 #include "flock/swarm/supervisor.hpp"
+#include "../scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -25,13 +26,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Folder {
-  fs::path dir = fs::temp_directory_path() / ("flock-supervisor-" + std::to_string(::getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Folder() {
-    fs::remove_all(dir);
-    fs::create_directories(dir / "logs");
-  }
-  ~Folder() { fs::remove_all(dir); }
+  test::ScratchDir scratch{"supervisor"};
+  fs::path dir = scratch.path();
+  Folder() { fs::create_directories(dir / "logs"); }
   void executable(const std::string& name, const std::string& text) const {
     std::ofstream(dir / name) << text;
     fs::permissions(dir / name, fs::perms::owner_all);
