@@ -8,15 +8,9 @@
 #    up (before: vehicle 2's motors went off again within one command period).
 source "$(dirname "$0")/lib.sh"
 D=(--domain $((110 + DOMAIN_SHIFT)) --swarm it-arming)
-ST="$WORK/sim.json"
-"$BIN/flock-sim" --vehicles 2 "${D[@]}" --status-file "$ST" > "$WORK/sim.log" 2>&1 & PIDS+=($!)
-sj() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {"s": d}))' "$ST" "$1" 2>/dev/null || echo None; }
-wait_for() {  # wait_for EXPR TIMEOUT_S MESSAGE
-  local end=$((SECONDS + $2))
-  until [ "$(sj "$1")" = "True" ]; do [ $SECONDS -lt $end ] || fail "$3 (waited $2 s for: $1)"; sleep 0.1; done
-}
-ok() { if [ "$(sj "$1")" = "True" ]; then echo "ok:   $2   [$1]"; else fail "$2   [$1] (status: $(cat "$ST"))"; fi; }
-wait_for "s['vehicles'] == 2" 20 "the sim is up"
+mkdir -p "$WORK/run/status"
+"$BIN/flock-sim" --vehicles 2 "${D[@]}" --status-file "$WORK/run/status/sim.json" > "$WORK/sim.log" 2>&1 & PIDS+=($!)
+wait_for "st('sim')['vehicles'] == 2" 20 "the sim is up"
 C=("$BIN/flock-ctl" inject "${D[@]}" --id 2)
 # pos ID AXIS: the vehicle's latest position on the pose topic (0 = x, 2 = z).
 pos() {
@@ -34,24 +28,24 @@ echo "vehicle 2 x before $X0 m, after $X1 m"
 python3 -c "import sys; sys.exit(0 if abs($X1 - $X0) < 0.05 else 1)" \
   || fail "vehicle 2 flew a command of unknown mode (x $X0 -> $X1 m)"
 echo "ok:   a command of unknown mode is not flown (vehicle 2 hovers)"
-ok "s['samples_rejected'] >= 30" "every command of unknown mode was rejected and counted"
+check "st('sim')['samples_rejected'] >= 30" "every command of unknown mode was rejected and counted"
 grep -q "mode 17 unknown" "$WORK/sim.log" || fail "the rejection does not name the bad mode"
 
 # 2. E-stop, then TAKEOFF while an e-stopped commander's EMERGENCY commands are still arriving.
 "$BIN/flock-ctl" estop "${D[@]}" --expect-readers 1 --result-wait-s 0 > "$WORK/estop.out" 2>&1 || true
-wait_for "s['vehicle_1_motors_off'] == 1 and s['vehicle_2_motors_off'] == 1" 10 "the e-stop switched every motor off"
+wait_for "st('sim')['vehicle_1_motors_off'] == 1 and st('sim')['vehicle_2_motors_off'] == 1" 10 "the e-stop switched every motor off"
 "${C[@]}" --topic velocity_command --kind emergency --count 100 --rate-hz 50 > "$WORK/inject.out" 2>&1 &
 INJ=$!
 PIDS+=($INJ)
-C0=$(sj "s['vehicle_2_commands']")
-wait_for "s['vehicle_2_commands'] >= $C0 + 3" 10 "the EMERGENCY commands arrive"
+C0=$(value "st('sim')['vehicle_2_commands']")
+wait_for "st('sim')['vehicle_2_commands'] >= $C0 + 3" 10 "the EMERGENCY commands arrive"
 "$BIN/flock-ctl" takeoff "${D[@]}" --expect-readers 1 > "$WORK/takeoff.out" 2>&1 || fail "takeoff: $(cat "$WORK/takeoff.out")"
 kill -0 "$INJ" 2>/dev/null || fail "the EMERGENCY commands stopped before the TAKEOFF was acknowledged"
 echo "ok:   EMERGENCY commands kept arriving after the TAKEOFF"
 wait "$INJ" || fail "the injector failed"
-sleep 0.6
+wait_rewritten sim  # a sim status from after the last EMERGENCY command
 cat "$WORK/takeoff.out"
-ok "s['vehicle_1_motors_off'] == 0 and s['vehicle_2_motors_off'] == 0" "no motor went off again after the TAKEOFF"
+check "st('sim')['vehicle_1_motors_off'] == 0 and st('sim')['vehicle_2_motors_off'] == 0" "no motor went off again after the TAKEOFF"
 Z1=$(pos 1 2)
 Z2=$(pos 2 2)
 python3 -c "import sys; sys.exit(0 if $Z1 > 0.5 and $Z2 > 0.5 else 1)" || fail "not both vehicles up (z $Z1, $Z2 m)"
@@ -60,16 +54,20 @@ echo "ok:   both vehicles are up (z $Z1, $Z2 m)"
 # 3. Item 5: a second writer of vehicle 2's id while agent 2 runs: agent 2 stops commanding
 #    (sim: vehicle 2's command count stalls), names the writer, and resumes once it is gone.
 "$BIN/flock-agent" --id 2 "${D[@]}" > "$WORK/agent-2.log" 2>&1 & PIDS+=($!)
-C0=$(sj "s['vehicle_2_commands']")
-wait_for "s['vehicle_2_commands'] >= $C0 + 20" 20 "agent 2 commands vehicle 2"
-"${C[@]}" --topic state --kind duplicate-id --count 50 --rate-hz 20 > "$WORK/dup.out" 2>&1 &
+C0=$(value "st('sim')['vehicle_2_commands']")
+wait_for "st('sim')['vehicle_2_commands'] >= $C0 + 20" 20 "agent 2 commands vehicle 2"
+"${C[@]}" --topic state --kind duplicate-id --count 100 --rate-hz 20 > "$WORK/dup.out" 2>&1 &
 DUP=$!
 PIDS+=($DUP)
-for _ in $(seq 100); do grep -q "another writer" "$WORK/agent-2.log" && break; sleep 0.05; done
-sleep 0.7  # let a status file written before the stop go by
-N1=$(sj "s['vehicle_2_commands']")
-sleep 1.0
-N2=$(sj "s['vehicle_2_commands']")
+wait_for "'another writer' in out('agent-2.log')" 10 "agent 2 noticed the other writer of its id"
+# A command agent 2 sent just before it stopped may still be in flight: N1 comes from a sim status
+# written at least 0.2 s (generous for loopback) after agent 2 logged the stop.
+STOPPED_T=$(date +%s.%N)
+wait_for "mtime('sim') > $STOPPED_T + 0.2" 10 "a sim status written 0.2 s after agent 2 stopped"
+N1=$(value "st('sim')['vehicle_2_commands']")
+sleep 1.0  # the observation window: 1 s of the other writer, in which no command may reach the sim
+wait_rewritten sim
+N2=$(value "st('sim')['vehicle_2_commands']")
 kill -0 "$DUP" 2>/dev/null || fail "the duplicate writer stopped too early to judge"
 echo "vehicle 2 commands while the duplicate writes: $N1 -> $N2"
 [ "$N2" = "$N1" ] || fail "agent 2 kept commanding while another writer published its id ($N1 -> $N2)"
@@ -77,7 +75,7 @@ echo "ok:   agent 2 stopped commanding while another writer published its id"
 grep -q "another writer (.*) publishes the state of vehicle 2" "$WORK/agent-2.log" || fail "the error does not name the writer"
 echo "ok:   the error names the other writer"
 wait "$DUP" || true
-wait_for "s['vehicle_2_commands'] >= $N2 + 20" 10 "agent 2 resumes once the other writer is gone"
+wait_for "st('sim')['vehicle_2_commands'] >= $N2 + 20" 10 "agent 2 resumes once the other writer is gone"
 echo "ok:   agent 2 resumed once the other writer was gone"
 
 # 4. Item 6: a jog asking 2 m/s flies at most v_max (paper-tuned: 0.35 m/s, config/presets), not 2 m/s.
@@ -87,6 +85,8 @@ JX0=$(pos 2 0)
 "$BIN/flock-ctl" jog --id 2 --vx 2.0 --duration "$JOG_S" "${D[@]}" --expect-readers 2 > "$WORK/jog.out" 2>&1 \
   || fail "jog not applied: $(cat "$WORK/jog.out")"
 T0=$SECONDS
+# Not a synchronisation: the jog flies for JOG_S, then 1 s more lets the vehicle's own lag end;
+# the bound below covers this whole window, whatever its length.
 sleep "$JOG_S"
 sleep 1.0
 JX1=$(pos 2 0)

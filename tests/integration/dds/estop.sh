@@ -6,8 +6,9 @@ source "$(dirname "$0")/lib.sh"
   --swarm it-estop --no-plot --log-level info > "$WORK/swarm.out" 2>&1 &
 PIDS+=($!)
 SWARM=$!
-for _ in $(seq 100); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
-sleep 10
+wait_for "'START' in out('swarm.out')" 40 "flock-swarm saw every vehicle and sent START"
+# The stop must meet a flying swarm: every agent and the leader flocking (their status files).
+wait_flocking leader agent-2 agent-3 agent-4 agent-5 agent-6 agent-7 15
 "$BIN/flock-ctl" estop --domain $((105 + DOMAIN_SHIFT)) --swarm it-estop --expect-readers 8 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
   || fail "flock-ctl estop failed: $(cat "$WORK/ctl.out")"
 wait "$SWARM" || fail "flock-swarm exited $?"

@@ -9,13 +9,13 @@ D=(--domain $((108 + DOMAIN_SHIFT)) --swarm it-skew)
   --no-plot --log-level info > "$WORK/swarm.out" 2>&1 &
 PIDS+=($!)
 SWARM=$!
-for _ in $(seq 150); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
-grep -q "START" "$WORK/swarm.out" || fail "the swarm never started"
-sleep 6
+wait_for "'START' in out('swarm.out')" 40 "flock-swarm saw every vehicle and sent START"
+wait_flocking leader agent-2 agent-3 agent-4 agent-5 15
 # The skewed operator: its exit code is not the point (its START is refused).
 "$BIN/flock-ctl" start "${D[@]}" --stamp-offset-s 60 --expect-readers 6 --wait-s 5 --result-wait-s 1 \
   > "$WORK/ctl-skewed.out" 2>&1 || true
-sleep 2
+# The e-stop follows the skewed START once every agent has received (and refused) it.
+wait_for "all('s in the future' in log('agent-%d' % i) for i in (2, 3, 4, 5))" 10 "every agent received the future-stamped START"
 "$BIN/flock-ctl" estop "${D[@]}" --expect-readers 6 --wait-s 5 --expect-vehicles 5 > "$WORK/ctl.out" 2>&1 \
   || fail "flock-ctl estop did not report every vehicle stopped: $(cat "$WORK/ctl.out")"
 cat "$WORK/ctl-skewed.out" "$WORK/ctl.out"

@@ -34,25 +34,57 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 json() { python3 -c 'import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print("null" if v is None else v)' "$1" "$2"; }
 
 # check PYTHON_EXPR MESSAGE: evaluates with `s` = summary.json, `sup` = supervisor.json,
-# `st(name)` = status/NAME.json, `fs` = failsafe params of the preset.
-check() {
-  FLOCK_BIN="$BIN" python3 - "$WORK/run" "$SRC" "$1" "$2" <<'PY'
-import json, os, sys
-run, src, expr, msg = sys.argv[1:5]
+# `st(name)` = status/NAME.json, `events(name)`, `log(name)` = logs/NAME.log, `fs` = failsafe
+# params of the preset, `mtime(name)` = when status/NAME.json was last rewritten (wall s),
+# `out(name)` = the text of WORK/NAME (a process's captured output).
+check() { _evaluate check 0 "$1" "$2"; }
+# value PYTHON_EXPR: prints its value (as in check), or None if a file it reads is not there yet.
+value() { _evaluate value 0 "$1" ""; }
+
+# wait_for PYTHON_EXPR TIMEOUT_S MESSAGE: polls PYTHON_EXPR (as in check) every 0.1 s until it is
+# true; after TIMEOUT_S fails with MESSAGE and what it waited for. A file that is missing or not
+# yet written counts as false while waiting.
+wait_for() { echo "wait: $3 (up to $2 s, at ${SECONDS} s)"; _evaluate wait "$2" "$1" "$3"; }
+
+# wait_rewritten NAME...: waits (up to 10 s) until every status/NAME.json has been rewritten after
+# this call (the processes rewrite theirs twice a second), so a check reads a state from after
+# what the test just did, not one written before it.
+wait_rewritten() {
+  local t names
+  t=$(date +%s.%N)
+  names=$(printf "'%s'," "$@")
+  wait_for "all(mtime(n) > $t for n in ($names))" 10 "status files rewritten after now: $*"
+}
+
+# wait_flocking NAME... TIMEOUT_S: waits until the status file of every NAME (leader, agent-N)
+# shows FLOCKING: the swarm flies its mission, which a test's fault or command must meet.
+wait_flocking() {
+  local timeout_s="${*: -1}" names
+  names=$(printf "'%s'," "${@:1:$#-1}")
+  wait_for "all(st(n)['mode'] == 'FLOCKING' for n in ($names))" "$timeout_s" "every vehicle flocks: ${*:1:$#-1}"
+}
+
+_evaluate() {
+  FLOCK_BIN="$BIN" python3 - "$WORK/run" "$SRC" "$1" "$2" "$3" "$4" <<'PY'
+import json, math, os, sys, time
+run, src, how, timeout_s, expr, msg = sys.argv[1:7]
 def load(p):
     with open(p) as f: return json.load(f)
-s = load(os.path.join(run, "summary.json")) if os.path.exists(os.path.join(run, "summary.json")) else {}
-sup = load(os.path.join(run, "supervisor.json")) if os.path.exists(os.path.join(run, "supervisor.json")) else {}
+def opt(p): return load(p) if os.path.exists(p) else {}
 def st(name): return load(os.path.join(run, "status", name + ".json"))
+def mtime(name): return os.stat(os.path.join(run, "status", name + ".json")).st_mtime
 def events(name): return [e["text"] for e in st(name)["events"]]
 def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
+def out(name): return open(os.path.join(os.path.dirname(run), name)).read()  # WORK/NAME
 # Failsafe times as the processes resolve them (the preset over the defaults): flock-ctl config.
-import subprocess
-_keys = ["pose_timeout_s", "land_after_s", "leader_timeout_s", "neighbour_timeout_s"]
-_out = subprocess.run([os.path.join(os.environ["FLOCK_BIN"], "flock-ctl"), "config", "--preset",
-                       os.environ.get("PRESET", "paper-tuned")] + [a for k in _keys for a in ("--get", "failsafe." + k)],
-                      check=True, capture_output=True, text=True).stdout.split()
-fs = {k: float(v) for k, v in zip(_keys, _out)}
+fs = {}
+if "fs[" in expr:
+    import subprocess
+    _keys = ["pose_timeout_s", "land_after_s", "leader_timeout_s", "neighbour_timeout_s"]
+    _out = subprocess.run([os.path.join(os.environ["FLOCK_BIN"], "flock-ctl"), "config", "--preset",
+                           os.environ.get("PRESET", "paper-tuned")] + [a for k in _keys for a in ("--get", "failsafe." + k)],
+                          check=True, capture_output=True, text=True).stdout.split()
+    fs = {k: float(v) for k, v in zip(_keys, _out)}
 def rows():
     import csv
     with open(os.path.join(run, "timeseries.csv")) as f: return list(csv.DictReader(f))
@@ -78,6 +110,12 @@ def echoed(name):
         if m.group(6): d["v"] = tuple(float(x) for x in m.group(6).split(","))
         out.append(d)
     return out
+def commands(name):
+    """Velocity commands a `flock-ctl echo velocity_command > WORK/NAME` printed: (id, mode, v)."""
+    import re
+    pat = re.compile(r"command id (\d+) (\S+) v\* \(([^)]*)\)")
+    return [(int(m.group(1)), m.group(2), tuple(float(x) for x in m.group(3).split(",")))
+            for m in map(pat.match, open(os.path.join(os.path.dirname(run), name))) if m]
 LANDED_Z_M = 0.15  # a pose this low is an airframe on the ground (docs/failsafes.md)
 def pose_pairs(name="pose.txt"):
     """(stamp_s, distance, id_a, id_b) of every pair of airborne vehicles (z > LANDED_Z_M) in each
@@ -96,8 +134,28 @@ def pose_pairs(name="pose.txt"):
         burst[q["id"]] = q
     close()
     return out
-ok = eval(expr)
-print(("ok:   " if ok else "FAIL: ") + msg + "   [" + expr + "]")
-sys.exit(0 if ok else 1)
+if how == "value":
+    try:
+        s, sup = opt(os.path.join(run, "summary.json")), opt(os.path.join(run, "supervisor.json"))
+        print(eval(expr))
+    except (OSError, ValueError, KeyError, TypeError):
+        print(None)
+    sys.exit(0)
+if how == "check":
+    s, sup = opt(os.path.join(run, "summary.json")), opt(os.path.join(run, "supervisor.json"))
+    ok = eval(expr)
+    print(("ok:   " if ok else "FAIL: ") + msg + "   [" + expr + "]")
+    sys.exit(0 if ok else 1)
+end = time.monotonic() + float(timeout_s)
+while True:
+    try:
+        s, sup = opt(os.path.join(run, "summary.json")), opt(os.path.join(run, "supervisor.json"))
+        if eval(expr): sys.exit(0)
+    except (OSError, ValueError, KeyError, TypeError):
+        pass  # not written yet
+    if time.monotonic() >= end:
+        print("FAIL: " + msg + " (waited " + timeout_s + " s for: " + expr + ")", file=sys.stderr)
+        sys.exit(1)
+    time.sleep(0.1)  # the poll period of a bounded wait
 PY
 }
