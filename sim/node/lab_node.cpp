@@ -414,6 +414,7 @@ void LabNode::write_status(double now_s) {
       const auto& e = d->emulator();
       status_.set(k + "tello_commands", static_cast<double>(d->commands_received()));
       status_.set(k + "auto_landings", static_cast<double>(e.auto_landings()));
+      status_.set(k + "takeoffs_heard", static_cast<double>(e.takeoffs_heard()));
       if (e.last_command_s()) status_.set(k + "last_command_age_s", now_s - t0_s_ - *e.last_command_s());
       const auto rc = e.rc();
       status_.set(k + "rc", tello::format_rc(rc));

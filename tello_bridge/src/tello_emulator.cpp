@@ -62,6 +62,7 @@ std::optional<EmulatorReply> TelloEmulator::handle(std::string_view raw, double 
     return reply("ok");
   }
   if (cmd == "takeoff") {
+    ++takeoffs_heard_;
     if (flight_ != EmulatedFlight::landed && flight_ != EmulatedFlight::motors_off) return reply("error");
     flight_ = EmulatedFlight::taking_off;
     rc_ = kRcHover;

@@ -59,6 +59,7 @@ struct MissionArgs {
   double result_wait_s = 3.0;
   int expect_vehicles = 0;    ///< id 0: fail unless at least this many vehicles show the result
   double stamp_offset_s = 0;  ///< tests: stamps as from a host whose clock is this far ahead
+  double linger_s = 0;        ///< tests: keep the writer (and its history) this long after the result
 };
 
 struct Ctx {
@@ -131,7 +132,12 @@ int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Ve
               a.id == 0 ? "all" : fmt::format("vehicle {}", a.id).c_str(), static_cast<double>(sent_ns) * 1e-9, readers,
               acked ? "all acknowledged" : "NOT all acknowledged within 3 s");
   std::fflush(stdout);
-  if (kind == dds::Mission::kTakeoff) return acked ? 0 : 1;
+  // Tests: the mission stays in this writer's transient-local history for readers that join later.
+  const auto linger = [&](int rc) {
+    if (a.linger_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(a.linger_s));
+    return rc;
+  };
+  if (kind == dds::Mission::kTakeoff) return linger(acked ? 0 : 1);
 
   // Acknowledged is not obeyed: wait until every targeted vehicle's state shows the result.
   auto pending = [&] {
@@ -170,7 +176,7 @@ int send_mission(Ctx& c, dds::Mission kind, const MissionArgs& a, const core::Ve
     std::printf("NOT applied within %.1f s: %zu of %zu vehicle(s) do not show %s: %s\n", a.result_wait_s, left.size(),
                 targeted, name.c_str(), names.c_str());
   }
-  return ok && acked ? 0 : 1;
+  return linger(ok && acked ? 0 : 1);
 }
 
 template <class Msg>
@@ -333,6 +339,10 @@ int run_ctl(int argc, char** argv) {
     sub->add_option("--stamp-offset-s", margs.stamp_offset_s,
                     "Tests only: shift the mission's stamp, as sent by a host whose clock is this far ahead")
         ->group("Testing")->check(CLI::Range(-1e6, 1e6));
+    sub->add_option("--linger-s", margs.linger_s,
+                    "Tests only: stay this long after sending, so the mission stays in this writer's history "
+                    "for readers that match later")
+        ->group("Testing")->check(CLI::Range(0.0, 3600.0));
   }
 
   std::string topic;

@@ -51,6 +51,8 @@ class TelloEmulator {
   /// The commanded world velocity for a drone with this ENU yaw.
   [[nodiscard]] WorldVelocity world_velocity(double yaw_enu_rad) const;
   [[nodiscard]] std::size_t auto_landings() const { return auto_landings_; }
+  /// Every `takeoff` heard in SDK mode, refused ones (already airborne) included.
+  [[nodiscard]] std::size_t takeoffs_heard() const { return takeoffs_heard_; }
   [[nodiscard]] std::optional<double> last_command_s() const { return last_command_s_; }
 
  private:
@@ -62,6 +64,7 @@ class TelloEmulator {
   RcCommand rc_{};
   std::optional<double> last_command_s_;
   std::size_t auto_landings_ = 0;
+  std::size_t takeoffs_heard_ = 0;
 };
 
 /// The SDK 1.3 state string (`;\r\n` terminated); with a mission pad the 2.0 keys come first.
