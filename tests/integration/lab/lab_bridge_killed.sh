@@ -44,7 +44,8 @@ takeoff
 "$BIN/flock-swarm" --attach --vehicles "$VEHICLES" --duration 16 --out "$RUN" --no-plot "${COMMON[@]}" \
   > "$WORK/swarm.out" 2>&1 &
 SWARM=$!
-sleep 7
+wait_flying_commands 20
+wait_mission_t 6 30  # the kill meets a flock in flight for 6 s
 py "'in flight before the kill: ' + ', '.join(sim['vehicle_%d_rc' % i] for i in range(1, $VEHICLES + 1))"
 check "sum(sim['vehicle_%d_rc' % i] != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1)) >= $VEHICLES - 1" \
       "the drones fly the agents' commands before the kill (not already hovering)"
@@ -58,7 +59,7 @@ py "'MEASURED (bridge SIGKILL, restart after %.2f s): hover after ' % $RESTART_S
 check "all(sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T <= 2.0 for i in $IDS)" "every drone hovers (rc 0 0 0 0) within 2 s of the kill"
 check "all(sim['vehicle_%d_drift_after_mark_m' % i] < 0.3 for i in $IDS)" "every drone drifts less than 0.3 m"
 wait "$SWARM" || fail "flock-swarm --attach exited $?"
-sleep 0.6  # status files are rewritten twice a second
+wait_rewritten sim
 check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone"
 # Every vehicle flies on, or landed on its agent's command. Known defect (not fixed): the killed
 # bridge's shared-memory DDS port can stall the mocap bridge's pose writes for about 1 s (Fast DDS

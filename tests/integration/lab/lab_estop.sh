@@ -8,16 +8,18 @@ source "$(dirname "$0")/lib.sh" "$@"
 start_lab
 takeoff
 ctl start --wait-s 3 --expect-vehicles "$VEHICLES"
-sleep 4
+wait_flying_commands 20
 "$BIN/flock-ctl" start "${COMMON[@]}" --stamp-offset-s 60 --result-wait-s 1 > "$WORK/ctl-skewed.out" 2>&1 || true
-sleep 2
+# The e-stop follows the skewed START once every agent has received (and refused) it.
+wait_for "all('s in the future' in log('agent-%d' % i) for i in range(2, $VEHICLES + 1))" 10 \
+  "every agent received the future-stamped START"
 "$BIN/flock-ctl" estop "${COMMON[@]}" --expect-vehicles "$VEHICLES" > "$WORK/estop.out" 2>&1 \
   || fail "flock-ctl estop did not report every vehicle stopped: $(cat "$WORK/estop.out")"
 cat "$WORK/estop.out"
 SENT=$(sed -n 's/.* at wall \([0-9.]*\) s;.*/\1/p' "$WORK/estop.out")
 [ -n "$SENT" ] || fail "no send time in flock-ctl's output"
 wait_for "sim.get('landed') == $VEHICLES" 10 "every motor is off"
-sleep 0.6  # status files are rewritten twice a second
+wait_rewritten
 IDS="range(1, $VEHICLES + 1)"
 name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
 first_off() { echo "min(e['t_s'] for e in st('sim')['events'] if e['text'] == 'vehicle %d motors-off' % i)"; }
@@ -32,7 +34,8 @@ py "'MEASURED (lab e-stop): Tello emergency %.1f .. %.1f ms after the send' % (m
 # so EMERGENCY commands are still in flight as the bridge takes off: they must not count.
 ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
 wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off again"
-sleep 3
+sleep 3  # not a synchronisation: they fly on for 3 s, then the checks below
+wait_rewritten sim
 check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies 3 s after the re-takeoff"
 check "all(sum(1 for e in st('sim')['events'] if e['text'] == 'vehicle %d motors-off' % i) == 1 for i in $IDS)" \
       "no motor went off again after the TAKEOFF"

@@ -14,7 +14,7 @@ takeoff
 ctl start --wait-s 3
 wait_for "'fault_t_s' in sim" $((FAULT_AFTER_S + 10)) "the NatNet stream froze"
 wait_for "sim.get('landed') == $VEHICLES" 10 "every vehicle landed"
-sleep 0.6  # the agents' status files are rewritten twice a second
+wait_rewritten
 
 PT=$(failsafe pose_timeout_s)
 LA=$(failsafe land_after_s)

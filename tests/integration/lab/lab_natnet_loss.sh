@@ -13,7 +13,7 @@ record_sim_positions
 ctl start --wait-s 3
 wait_for "'natnet_stopped_t_s' in sim" $((STOP_AFTER_S + 5)) "the NatNet stream stopped"
 wait_for "sim.get('landed') == $VEHICLES" 10 "every vehicle landed"
-sleep 0.6  # the agents' status files are rewritten twice a second
+wait_rewritten
 
 PT=$(failsafe pose_timeout_s)
 LA=$(failsafe land_after_s)

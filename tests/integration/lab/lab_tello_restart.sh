@@ -3,24 +3,31 @@
 # motor (issue "Hardware bridges", Done when). While it is dead the drones keep their last rc; the
 # restarted bridge shakes hands again, does not replay the old TAKEOFF, keeps every drone alive
 # and flies the agents' commands again, so no drone auto-lands, lands, or keeps flying a stale rc.
+# The TAKEOFF's writer stays alive through the restart, so the old TAKEOFF is still in a live
+# writer's transient-local history when the restarted bridge's mission reader matches: a bridge
+# that read the mission topic with history would replay it (the emulated Tellos count it).
 source "$(dirname "$0")/lib.sh" "$@"
 start_lab
-takeoff
+takeoff 120
 # flock-swarm --attach sends START and records the whole run (kill and restart included).
 "$BIN/flock-swarm" --attach --vehicles "$VEHICLES" --duration 21 --out "$RUN" --no-plot "${COMMON[@]}" \
   > "$WORK/swarm.out" 2>&1 &
 SWARM=$!
-sleep 9
+wait_flying_commands 20
+wait_mission_t 8 30  # the kill meets the flock as its leader starts travelling (hold_s = 8 s)
 kill -KILL "${PID[tello-bridge]}"
 wait "${PID[tello-bridge]}" 2>/dev/null || true
 KILL_T=$(date +%s.%N)
-sleep 1.5
+# The bridge stays dead until every Tello has heard nothing for 1.5 s (each keeps its last rc).
+wait_for "all(sim['vehicle_%d_last_command_age_s' % i] >= 1.5 for i in range(1, $VEHICLES + 1))" 10 \
+  "every Tello went 1.5 s without a command from the killed bridge"
 # shellcheck disable=SC2046
 "$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-2.log" 2>&1 &
 PID[tello-bridge]=$!
 RESTART_T=$(date +%s.%N)
 wait "$SWARM" || fail "flock-swarm --attach exited $?"
-sleep 0.6  # status files are rewritten twice a second
+kill -0 "${PID[takeoff-writer]}" 2>/dev/null || fail "the TAKEOFF's writer did not outlive the restart"
+wait_rewritten
 
 IDS="range(1, $VEHICLES + 1)"
 name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
@@ -33,8 +40,10 @@ check "all(sim['vehicle_%d_last_command_age_s' % i] <= 1.0 + 0.5 for i in $IDS)"
 check "all(sim['vehicle_%d_rc_changed_t_s' % i] > $RESTART_T + 1.0 for i in $IDS)" \
       "every drone's rc in force keeps changing with the agents' commands after the restart (not stuck)"
 check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone again"
-check "': takeoff' not in log('tello-bridge-2')" \
-      "the restarted bridge did not replay the old TAKEOFF"
+check "all(sim['vehicle_%d_takeoffs_heard' % i] == 1 for i in $IDS)" \
+      "every Tello heard one takeoff, the first bridge's: the restarted bridge did not replay the old TAKEOFF"
+check "'vehicle 1 -> Tello' in log('tello-bridge-2') and ': takeoff' not in log('tello-bridge-2')" \
+      "… nor did it log one (its log at info level is there)"
 check "all(st($(name))['mode'] == 'FLOCKING' for i in $IDS)" "every agent flocks after the restart"
 check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.35 * 1.2 for i in $IDS)" "no vehicle ever flew faster than v_max (+20 %)"
 check "all(sim['vehicle_%d_z_m' % i] > 0.5 for i in $IDS)" "every vehicle at flight altitude"

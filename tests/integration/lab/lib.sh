@@ -101,6 +101,12 @@ def load(p):
         with open(p) as f: return json.load(f)
     except (OSError, ValueError): return {}
 def st(name): return load(os.path.join(run, "status", name + ".json"))
+def mtime(name):  # when status/NAME.json was last rewritten (wall s; 0 if not yet written)
+    try: return os.stat(os.path.join(run, "status", name + ".json")).st_mtime
+    except OSError: return 0.0
+def out(name):  # the text of WORK/NAME (a process's captured output), "" if none yet
+    try: return open(os.path.join(os.path.dirname(run), name)).read()
+    except OSError: return ""
 def events(name): return [e["text"] for e in st(name).get("events", [])]
 def log(name): return open(os.path.join(run, "logs", name + ".log")).read()
 def logs(prefix):
@@ -143,14 +149,38 @@ PY
   PID[sim-positions]=$!
 }
 
-# wait_for EXPR TIMEOUT_S MESSAGE: polls py EXPR until it prints True.
+# wait_for EXPR TIMEOUT_S MESSAGE: polls py EXPR until it prints True; after TIMEOUT_S fails with
+# MESSAGE and what it waited for.
 wait_for() {
   local end=$((SECONDS + $2))
   echo "wait: $3 (up to $2 s, at ${SECONDS} s)"
   while [ "$(py "$1")" != "True" ]; do
     [ $SECONDS -lt $end ] || fail "$3 (waited $2 s for: $1)"
-    sleep 0.2
+    sleep 0.2  # the poll period of this bounded wait
   done
+}
+
+# wait_rewritten [NAME...]: waits until every status/NAME.json (default: the sim's, the leader's
+# and every agent's) has been rewritten after this call (the processes rewrite theirs twice a
+# second), so a check reads a state from after the event.
+wait_rewritten() {
+  [ $# -gt 0 ] || set -- sim leader $(seq -f "agent-%g" 2 "$VEHICLES")
+  wait_for "all(mtime(n) > $(date +%s.%N) for n in $(printf "'%s'," "$@" | sed 's/^/(/; s/$/)/'))" 10 "status files rewritten: $*"
+}
+
+# wait_mission_t T_S TIMEOUT_S: waits for flock-swarm's progress line t=T_S s in WORK/swarm.out:
+# T_S s of mission since START, the moment a test's fault is designed to meet (a formed flock, a
+# travelling leader). Not a guess at readiness: the mission time is the test's parameter.
+wait_mission_t() {
+  wait_for "any(float(t) >= $1 for t in __import__('re').findall(r'^t= *([0-9.]+) s', out('swarm.out'), __import__('re').M))" "$2" \
+    "the mission reached t = $1 s (flock-swarm's progress line)"
+}
+
+# wait_flying_commands TIMEOUT_S: every agent and the leader flock (START arrived) and the drones
+# fly the agents' commands (all but one rc in force not the hover rc: one may pause).
+wait_flying_commands() {
+  wait_for "all(st('leader' if i == 1 else 'agent-%d' % i).get('mode') == 'FLOCKING' for i in range(1, $VEHICLES + 1)) and sum(sim.get('vehicle_%d_rc' % i, 'rc 0 0 0 0') != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1)) >= $VEHICLES - 1" \
+    "$1" "the swarm flocks and the drones fly the agents' commands"
 }
 
 # check EXPR MESSAGE: one assertion, printed either way.
@@ -162,7 +192,9 @@ check() {
 
 ctl() { "$BIN/flock-ctl" "$@" "${COMMON[@]}" > /dev/null; }
 
-# takeoff: TAKEOFF to every drone through flock-tello-bridge; waits until the sim sees them fly.
+# takeoff [LINGER_S]: TAKEOFF to every drone through flock-tello-bridge; waits until the sim sees
+# them fly. With LINGER_S, the flock-ctl that sent it stays LINGER_S s (in the background, as
+# PID[takeoff-writer]), so the TAKEOFF stays in a live writer's transient-local history.
 MISSION_READERS=$((VEHICLES + 1))
 takeoff() {
   wait_for "logs('tello-bridge').count('handshake_ok') >= $VEHICLES" 15 "every Tello answered flock-tello-bridge's 'command'"
@@ -170,7 +202,12 @@ takeoff() {
   # TAKEOFF), so the TAKEOFF goes out only once every mission reader has matched: the leader and
   # agents (one per vehicle) and the bridge.
   echo "takeoff: TAKEOFF once $MISSION_READERS mission readers matched (at ${SECONDS} s)"
-  ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
+  if [ -n "${1:-}" ]; then
+    start takeoff-writer flock-ctl takeoff "${COMMON[@]}" --wait-s 15 --expect-readers "$MISSION_READERS" --linger-s "$1"
+    wait_for "'TAKEOFF sent to all' in log('takeoff-writer')" 20 "flock-ctl sent the TAKEOFF (and lingers)"
+  else
+    ctl takeoff --wait-s 15 --expect-readers "$MISSION_READERS"
+  fi
   wait_for "sim.get('flying') == $VEHICLES" 20 "every vehicle took off"
 }
 
@@ -191,7 +228,7 @@ one_vehicle_fault() {
   ctl start --wait-s 3
   wait_for "'fault_t_s' in sim" $((FAULT_AFTER_S + 10)) "vehicle $J's pose $what"
   wait_for "sim.get('vehicle_${J}_flight') == 'landed'" 10 "vehicle $J landed"
-  sleep 5  # the others fly on
+  sleep 5  # not a synchronisation: the others fly on for 5 s, then the checks below
   local PT LA SLACK=0.2
   PT=$(failsafe pose_timeout_s)
   LA=$(failsafe land_after_s)
