@@ -8,6 +8,7 @@ PIDS+=($!)
 SWARM=$!
 wait_for "'START' in out('swarm.out')" 40 "flock-swarm saw every vehicle and sent START"
 wait_flocking leader agent-2 agent-3 agent-4 agent-5 15
+wait_mission_t 6 30  # the bad samples meet a flock in flight for 6 s
 # The receivers' own output across the injections: every vehicle's state and velocity command as
 # the agents and the leader publish them (the sim flies the commands), recorded from before the
 # first injection until every vehicle has published again after the last one.

@@ -9,6 +9,7 @@ SWARM=$!
 wait_for "'START' in out('swarm.out')" 40 "flock-swarm saw every vehicle and sent START"
 # The stop must meet a flying swarm: every agent and the leader flocking (their status files).
 wait_flocking leader agent-2 agent-3 agent-4 agent-5 agent-6 agent-7 15
+wait_mission_t 10 30  # … after 10 s of flight
 "$BIN/flock-ctl" estop --domain $((105 + DOMAIN_SHIFT)) --swarm it-estop --expect-readers 8 --wait-s 5 > "$WORK/ctl.out" 2>&1 \
   || fail "flock-ctl estop failed: $(cat "$WORK/ctl.out")"
 wait "$SWARM" || fail "flock-swarm exited $?"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 9, item 1: an operator whose clock runs 60 s ahead sends START to a flocking 5-vehicle
-# swarm; 2 s later a normal operator sends EMERGENCY_STOP. Every vehicle stops (agents, leader and
+# swarm; once every agent has refused it, a normal operator sends EMERGENCY_STOP. Every vehicle stops (agents, leader and
 # sim), the future-stamped START is refused with a warning naming its sender, and flock-ctl
 # reports every vehicle in EMERGENCY. (Before: the START's stamp shadowed the e-stop, 0 of 5.)
 source "$(dirname "$0")/lib.sh"
@@ -11,6 +11,7 @@ PIDS+=($!)
 SWARM=$!
 wait_for "'START' in out('swarm.out')" 40 "flock-swarm saw every vehicle and sent START"
 wait_flocking leader agent-2 agent-3 agent-4 agent-5 15
+wait_mission_t 6 30  # a swarm flocking for 6 s
 # The skewed operator: its exit code is not the point (its START is refused).
 "$BIN/flock-ctl" start "${D[@]}" --stamp-offset-s 60 --expect-readers 6 --wait-s 5 --result-wait-s 1 \
   > "$WORK/ctl-skewed.out" 2>&1 || true

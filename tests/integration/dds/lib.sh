@@ -64,9 +64,16 @@ wait_flocking() {
   wait_for "all(st(n)['mode'] == 'FLOCKING' for n in ($names))" "$timeout_s" "every vehicle flocks: ${*:1:$#-1}"
 }
 
+# wait_mission_t T_S TIMEOUT_S: waits for flock-swarm's progress line t=T_S s in WORK/swarm.out:
+# T_S s of mission since START, the moment a test's fault or command is designed to meet (a
+# formed flock, a travelling leader). Not a guess at readiness: the mission time is the parameter.
+wait_mission_t() {
+  wait_for "any(float(t) >= $1 for t in re.findall(r'^t= *([0-9.]+) s', out('swarm.out'), re.M))" "$2" "the mission reached t = $1 s (flock-swarm's progress line)"
+}
+
 _evaluate() {
   FLOCK_BIN="$BIN" python3 - "$WORK/run" "$SRC" "$1" "$2" "$3" "$4" <<'PY'
-import json, math, os, sys, time
+import json, math, os, re, sys, time
 run, src, how, timeout_s, expr, msg = sys.argv[1:7]
 def load(p):
     with open(p) as f: return json.load(f)
