@@ -23,15 +23,39 @@ HOSTS=("${TAG}-h1" "${TAG}-h2" "${TAG}-h3")
 PIDS=()
 ns_pids() { for ns in "${HOSTS[@]}" "$BR"; do ip netns pids "$ns" 2> /dev/null || true; done; }
 cleanup() {
-  # Everything this test started runs inside its namespaces: stop exactly those processes.
+  # Everything this test started runs inside its namespaces: stop exactly those processes, and
+  # SIGKILL (named on stderr) any still running 5 s after SIGTERM.
+  local p end=$((SECONDS + 5))
   for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done
-  sleep 1
-  for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill -9 "$p" 2> /dev/null || true; done
+  for p in "${PIDS[@]:-}" $(ns_pids); do
+    [ -n "$p" ] || continue
+    while kill -0 "$p" 2> /dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
+    if kill -0 "$p" 2> /dev/null; then
+      echo "cleanup: pid $p still running 5 s after SIGTERM: killed" >&2
+      kill -9 "$p" 2> /dev/null || true
+    fi
+  done
   wait 2> /dev/null || true
   for ns in "${HOSTS[@]}" "$BR"; do ip netns del "$ns" 2> /dev/null || true; done
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# wait_until TIMEOUT_S MESSAGE COMMAND...: runs COMMAND every 0.2 s (the poll period of this
+# bounded wait) until it succeeds; after TIMEOUT_S fails with MESSAGE.
+wait_until() {
+  local end=$((SECONDS + $1)) msg="$2"
+  shift 2
+  echo "wait: $msg (up to $((end - SECONDS)) s)"
+  until "$@"; do [ $SECONDS -lt $end ] || fail "$msg (waited for: $*)"; sleep 0.2; done
+}
+# flocking NAME...: every status/NAME.json shows FLOCKING.
+flocking() {
+  python3 - "$WORK/run/status" "$@" 2> /dev/null <<'PY'
+import json, os, sys
+d = sys.argv[1]
+sys.exit(0 if all(json.load(open(os.path.join(d, n + ".json"))).get("mode") == "FLOCKING" for n in sys.argv[2:]) else 1)
+PY
+}
 
 rm -rf "$WORK"
 mkdir -p "$WORK/run/status" "$WORK/run/logs"
@@ -65,11 +89,12 @@ if [ "$MODE" = "discovery-server" ]; then
   # that its pid is the server's.
   ip netns exec "${HOSTS[0]}" fast-discovery-server -i 0 -l 10.77.0.11 -p 11811 > "$WORK/run/logs/discovery-server.log" 2>&1 &
   PIDS+=($!)
-  sleep 1
+  wait_until 10 "the discovery server listens on 10.77.0.11:11811" \
+    sh -c "ip netns exec '${HOSTS[0]}' ss -Hlun | grep -q '10.77.0.11:11811'"
 elif [ "$MODE" != "multicast" ]; then
   fail "MODE is multicast or discovery-server"
 fi
-COMMON=(--domain 120 --swarm multihost --dds-profile "$PROFILE" --dds-profiles-file "$PROFILES" --preset paper-tuned --log-level info)
+COMMON=(--domain $((120 + ${FLOCK_TEST_DOMAIN_SHIFT:-0})) --swarm multihost --dds-profile "$PROFILE" --dds-profiles-file "$PROFILES" --preset paper-tuned --log-level info)
 on() { local h=$1; shift; exec ip netns exec "${HOSTS[$((h - 1))]}" "$@"; }
 start() {  # start HOST NAME CMD...
   local h=$1 name=$2; shift 2
@@ -85,9 +110,13 @@ for id in 5 6; do start 3 "agent-$id" "$BIN/flock-agent" --id "$id" --status-fil
   "${COMMON[@]}" > "$WORK/swarm.out" 2>&1 ) &
 MON=$!
 PIDS+=($MON)
-for _ in $(seq 150); do grep -q "START" "$WORK/swarm.out" 2> /dev/null && break; sleep 0.2; done
+wait_until 40 "the monitor saw every vehicle and sent START" grep -q "START" "$WORK/swarm.out"
 grep -q "6 vehicles up" "$WORK/swarm.out" || fail "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
-sleep 25
+# The cut must meet a flocking swarm (every agent and the leader FLOCKING) 25 s into the mission
+# (the monitor's progress line t=25.0 s): the flock has formed and travels.
+wait_until 20 "every vehicle flocks" flocking leader agent-2 agent-3 agent-4 agent-5 agent-6
+mission_t() { awk -v t="$1" '/^t= *[0-9.]+ s/ { sub(/^t= */, ""); if ($1 + 0 >= t) ok = 1 } END { exit !ok }' "$WORK/swarm.out"; }
+wait_until 40 "the mission reached t = 25 s" mission_t 25
 echo "cutting host 3's link"
 CUT_T=$(date +%s.%N)
 ip -n "$BR" link set "${TAG}b3" down
