@@ -23,18 +23,13 @@ HOSTS=("${TAG}-h1" "${TAG}-h2" "${TAG}-h3")
 PIDS=()
 ns_pids() { for ns in "${HOSTS[@]}" "$BR"; do ip netns pids "$ns" 2> /dev/null || true; done; }
 cleanup() {
-  # Everything this test started runs inside its namespaces: stop exactly those processes, and
-  # SIGKILL (named on stderr) any still running 5 s after SIGTERM.
+  # Everything this test started runs inside its namespaces: stop exactly those processes, give
+  # them up to 5 s (polled every 0.1 s) and SIGKILL any left.
   local p end=$((SECONDS + 5))
   for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done
-  for p in "${PIDS[@]:-}" $(ns_pids); do
-    [ -n "$p" ] || continue
-    while kill -0 "$p" 2> /dev/null && [ $SECONDS -lt $end ]; do sleep 0.1; done
-    if kill -0 "$p" 2> /dev/null; then
-      echo "cleanup: pid $p still running 5 s after SIGTERM: killed" >&2
-      kill -9 "$p" 2> /dev/null || true
-    fi
-  done
+  while [ -n "$(ns_pids)" ] && [ $SECONDS -lt $end ]; do sleep 0.1; done
+  [ -z "$(ns_pids)" ] || echo "cleanup: still running 5 s after SIGTERM, killed: $(ns_pids | tr '\n' ' ')" >&2
+  for p in "${PIDS[@]:-}" $(ns_pids); do [ -n "$p" ] && kill -9 "$p" 2> /dev/null || true; done
   wait 2> /dev/null || true
   for ns in "${HOSTS[@]}" "$BR"; do ip netns del "$ns" 2> /dev/null || true; done
 }

@@ -21,6 +21,7 @@ KILL_T=$(date +%s.%N)
 # The bridge stays dead until every Tello has heard nothing for 1.5 s (each keeps its last rc).
 wait_for "all(sim['vehicle_%d_last_command_age_s' % i] >= 1.5 for i in range(1, $VEHICLES + 1))" 10 \
   "every Tello went 1.5 s without a command from the killed bridge"
+TAKEOFFS_BEFORE=$(py "[sim['vehicle_%d_takeoffs_heard' % i] for i in range(1, $VEHICLES + 1)]")
 # shellcheck disable=SC2046
 "$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-2.log" 2>&1 &
 PID[tello-bridge]=$!
@@ -40,8 +41,8 @@ check "all(sim['vehicle_%d_last_command_age_s' % i] <= 1.0 + 0.5 for i in $IDS)"
 check "all(sim['vehicle_%d_rc_changed_t_s' % i] > $RESTART_T + 1.0 for i in $IDS)" \
       "every drone's rc in force keeps changing with the agents' commands after the restart (not stuck)"
 check "log('tello-bridge-2').count('handshake_ok') == $VEHICLES" "the restarted bridge shook hands with every drone again"
-check "all(sim['vehicle_%d_takeoffs_heard' % i] == 1 for i in $IDS)" \
-      "every Tello heard one takeoff, the first bridge's: the restarted bridge did not replay the old TAKEOFF"
+check "all(n >= 1 for n in $TAKEOFFS_BEFORE) and [sim['vehicle_%d_takeoffs_heard' % i] for i in $IDS] == $TAKEOFFS_BEFORE" \
+      "every Tello heard the first bridge's takeoff and none since the restart: the old TAKEOFF was not replayed"
 check "'vehicle 1 -> Tello' in log('tello-bridge-2') and ': takeoff' not in log('tello-bridge-2')" \
       "… nor did it log one (its log at info level is there)"
 check "all(st($(name))['mode'] == 'FLOCKING' for i in $IDS)" "every agent flocks after the restart"
