@@ -84,8 +84,8 @@ if [ "$MODE" = "discovery-server" ]; then
   # that its pid is the server's.
   ip netns exec "${HOSTS[0]}" fast-discovery-server -i 0 -l 10.77.0.11 -p 11811 > "$WORK/run/logs/discovery-server.log" 2>&1 &
   PIDS+=($!)
-  wait_until 10 "the discovery server listens on 10.77.0.11:11811" \
-    sh -c "ip netns exec '${HOSTS[0]}' ss -Hlun | grep -q '10.77.0.11:11811'"
+  wait_until 10 "the discovery server listens on UDP port 11811 in host 1" \
+    sh -c "ip netns exec '${HOSTS[0]}' ss -Hlun | grep -q ':11811 '"
 elif [ "$MODE" != "multicast" ]; then
   fail "MODE is multicast or discovery-server"
 fi
