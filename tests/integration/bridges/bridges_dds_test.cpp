@@ -3,7 +3,7 @@
 // mission/velocity commands into Tello SDK commands for a fake Tello and its state into
 // vehicle status. Each test runs the real binary as a child process on its own DDS domain.
 
-#include "flock/common/dds/clock.hpp"
+#include "flock/common/app/clock.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/natnet/parser.hpp"
 #include "flock/udp/udp_socket.hpp"
@@ -303,7 +303,7 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
     if (!took_off && now_s() >= next_takeoff_s) {
       // A re-sent mission is a new one: the next seq of this writer (a repeated seq is a duplicate).
       takeoff.seq(takeoff.seq() + 1);
-      takeoff.stamp_ns(dds::wall_now_ns());
+      takeoff.stamp_ns(app::wall_now_ns());
       (void)mission.write(takeoff);
       next_takeoff_s = now_s() + 1.0;
     }
@@ -404,7 +404,7 @@ TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
     ASSERT_TRUE(first.started());
     ASSERT_TRUE(until([&] { return matched().current_count >= 1; }, 20.0)) << "the first bridge's mission reader never matched";
     takeoff.seq(1);
-    takeoff.stamp_ns(dds::wall_now_ns());
+    takeoff.stamp_ns(app::wall_now_ns());
     ASSERT_TRUE(mission.write(takeoff));
     ASSERT_TRUE(until([&] { return tello.has("takeoff"); }, 10.0)) << "the first bridge did not fly the TAKEOFF";
     first.kill_now();
@@ -429,7 +429,7 @@ TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
 
   // The same writer's next TAKEOFF is flown: the restarted bridge's mission path was live.
   takeoff.seq(2);
-  takeoff.stamp_ns(dds::wall_now_ns());
+  takeoff.stamp_ns(app::wall_now_ns());
   ASSERT_TRUE(mission.write(takeoff));
   EXPECT_TRUE(until([&] { return tello.has("takeoff", restarted_at); }, 10.0))
       << "the restarted bridge did not fly a new TAKEOFF either: the check above proves nothing";
