@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Issue 9, item 1: an operator whose clock runs 60 s ahead sends START to a flocking 5-vehicle
-# swarm; once every agent has refused it, a normal operator sends EMERGENCY_STOP. Every vehicle stops (agents, leader and
-# sim), the future-stamped START is refused with a warning naming its sender, and flock-ctl
-# reports every vehicle in EMERGENCY. (Before: the START's stamp shadowed the e-stop, 0 of 5.)
+# swarm; once every agent has refused it, a normal operator sends EMERGENCY_STOP. Every vehicle
+# stops (agents, leader and sim), the future-stamped START is refused with a warning naming its
+# sender, and flock-ctl reports every vehicle in EMERGENCY. (Before: the START's stamp shadowed the e-stop, 0 of 5.)
 source "$(dirname "$0")/lib.sh"
 D=(--domain $((108 + DOMAIN_SHIFT)) --swarm it-skew)
 "$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 20 --out "$WORK/run" "${D[@]}" \

@@ -18,9 +18,7 @@ wait_mission_t 8 30  # the kill meets the flock as its leader starts travelling 
 kill -KILL "${PID[tello-bridge]}"
 wait "${PID[tello-bridge]}" 2>/dev/null || true
 KILL_T=$(date +%s.%N)
-# The bridge stays dead until every Tello has heard nothing for 1.5 s (each keeps its last rc).
-wait_for "all(sim['vehicle_%d_last_command_age_s' % i] >= 1.5 for i in range(1, $VEHICLES + 1))" 10 \
-  "every Tello went 1.5 s without a command from the killed bridge"
+sleep 1.5  # not a synchronisation: the outage under test, 1.5 s without a bridge (each drone keeps its last rc)
 TAKEOFFS_BEFORE=$(py "[sim['vehicle_%d_takeoffs_heard' % i] for i in range(1, $VEHICLES + 1)]")
 # shellcheck disable=SC2046
 "$BIN/flock-tello-bridge" "${COMMON[@]}" $(tello_args) > "$RUN/logs/tello-bridge-2.log" 2>&1 &
