@@ -73,7 +73,7 @@ int connect(Ctx& c) {
   if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
   c.log = app::make_logger("ctl");
   auto p = dds::Participant::create(*o);
-  if (!p) return c.log->error("{}", p.error().message), 1;
+  if (!p) return c.log->error("{}", p.error().message), dds::exit_code(p.error().code);
   c.participant = std::move(*p);
   return 0;
 }
@@ -379,7 +379,7 @@ int run_ctl(int argc, char** argv) {
   if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;
 
   if (*config_cmd) {
-    auto preset = config::load_preset(c.common.preset, c.common.scenario);
+    auto preset = dds::load_preset(c.common);
     if (!preset) return std::fprintf(stderr, "flock-ctl: %s\n", preset.error().message.c_str()), to_int(ExitCode::kBadInput);
     for (const auto& key : config_keys) {
       auto value = config::preset_value(*preset, key);
