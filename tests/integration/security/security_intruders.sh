@@ -15,9 +15,9 @@ KS="$WORK/keystore"
   --no-plot --log-level info > "$WORK/swarm.out" 2>&1 &
 SWARM=$!
 PIDS+=($SWARM)
-for _ in $(seq 300); do grep -q "START" "$WORK/swarm.out" 2>/dev/null && break; sleep 0.2; done
-grep -q "START" "$WORK/swarm.out" || fail "the secure swarm did not start in 60 s"
-sleep 4
+wait_for "'START' in out('swarm.out')" 60 "the secure swarm started"
+# The intruders meet a flying swarm: their HOLD, e-stop or bad samples would show in these modes.
+wait_flocking leader agent-2 agent-3 agent-4 20
 CTL="$BIN/flock-ctl"
 count_states() { grep -c "^state id" "$1" || true; }
 
