@@ -1,14 +1,21 @@
-# flock swarm image: Debian 12 (bookworm) with Fast DDS 2.9 from Debian's archive.
-# Build from the repository root:   docker build -f docker/Dockerfile -t flock:latest .
-# The build stage compiles and installs the processes (tests and benchmarks off); the runtime stage
-# holds only the installed tree (binaries, presets, scenarios, DDS profiles, the plot script), plus
-# Debian's runtime libraries.
+# flock swarm image, compiled inside Docker: Debian 12 (bookworm) with Fast DDS 2.9 from Debian's
+# archive. For engines that have debian:bookworm (or can pull it), or any base of the same Debian
+# whose containers reach the package archive during the build (`scripts/docker-base.sh build` makes
+# flock-base:bookworm with debootstrap when there is no registry). From the repository root:
+#   docker build -f docker/Dockerfile -t flock:latest .
+#   docker build -f docker/Dockerfile --build-arg BASE=flock-base:bookworm -t flock:latest .
+# Without a registry, scripts/docker-image.sh builds the same image faster, from the host's build
+# (docker/Dockerfile.host; docs/docker.md). The build stage compiles and installs the processes
+# (tests and benchmarks off); the runtime stage holds the five processes of a simulated swarm,
+# their data (presets, scenarios, DDS profiles, the plot script), the entry script, and Debian's
+# runtime libraries.
+ARG BASE=debian:bookworm
 
-FROM debian:bookworm AS build
+FROM ${BASE} AS build
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       build-essential cmake git ca-certificates \
-      libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev \
+      libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev \
       libfastrtps-dev libfastcdr-dev fastddsgen \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -16,20 +23,21 @@ COPY . .
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DFLOCK_BUILD_TESTS=OFF -DFLOCK_BUILD_BENCH=OFF -DFLOCK_WITH_DDS=ON \
  && cmake --build /build -j"$(nproc)" \
- && cmake --install /build --prefix /opt/flock
+ && cmake --install /build --prefix /opt/flock --strip \
+ && cd /opt/flock/bin && rm -f flock-experiment flock-mocap-bridge flock-tello-bridge \
+ && install -m 755 /src/docker/entry.sh /opt/flock/bin/flock-docker-entry
 
-FROM debian:bookworm AS runtime
+FROM ${BASE} AS runtime
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libspdlog1.10 libfmt9 fastdds-tools \
-      python3 python3-matplotlib iproute2 \
- && rm -rf /var/lib/apt/lists/*
+      libfastrtps2.9 libfastcdr1 libspdlog1.10 libfmt9 fastdds-tools python3-matplotlib \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 990 --user-group --create-home --home-dir /home/flock flock
 # The install step's layout: /opt/flock/bin and /opt/flock/share/flock/{presets,scenarios,dds,scripts};
 # the binaries find their data relative to themselves.
 COPY --from=build /opt/flock/ /opt/flock/
-ENV PATH=/opt/flock/bin:$PATH
+ENV PATH=/opt/flock/bin:$PATH MPLCONFIGDIR=/tmp/matplotlib
 # Unprivileged by default; SIGTERM (docker stop) shuts every node down cleanly.
-RUN useradd --system --create-home flock
 USER flock
 WORKDIR /home/flock
 CMD ["flock-swarm", "--help"]

@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
   iproute2 procps
+  debootstrap
 )
 missing=()
 for p in "${packages[@]}"; do
