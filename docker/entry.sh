@@ -32,6 +32,7 @@ if [ -n "$server" ]; then
   profiles=$(mktemp /tmp/flock_profiles.XXXXXX.xml)
   sed "s#<address>127.0.0.1</address><port>11811</port>#<address>$addr</address><port>$port</port>#" \
     "$DATA/dds/flock_profiles.xml" > "$profiles"
+  chmod 644 "$profiles"  # the monitor writes it as root and reads it as its run folder's owner
   dds_args="--dds-profile udp_only_discovery_client --dds-profiles-file $profiles"
   echo "flock-docker-entry: Discovery Server $host ($addr:$port)" >&2
 fi
@@ -44,7 +45,6 @@ if [ "$(id -u)" -eq 0 ]; then
     case "$a" in --out=*) out="${a#--out=}" ;; esac
     prev="$a"
   done
-  owner=flock:flock
   if [ -n "$out" ]; then
     parent=$(dirname "$out")
     mkdir -p "$parent"

@@ -22,11 +22,11 @@ WORK="${FLOCK_DOCKER_WORK:-$PWD/build/docker}"
 # apt takes scipy, which pulls pythran, gcc and the boost headers, and OpenBLAS).
 RUNTIME_PACKAGES=(libfastrtps2.9 libfastcdr1 libspdlog1.10 libfmt9 fastdds-tools python3-matplotlib
                   python3-munkres libblas3 liblapack3)
-# Dependencies that no process loads (matplotlib's Agg backend imports neither sympy nor Tk; fontTools
-# never reads unicode-data for it). They are purged after the install, dependencies ignored: the
+# Dependencies that no process loads (matplotlib's Agg backend imports neither sympy, Tk nor lxml;
+# fontTools reads neither unicode-data nor ICU for it). They are purged after the install, dependencies ignored: the
 # runtime base never runs apt again.
 UNUSED_PACKAGES=(python3-sympy python3-mpmath unicode-data python3-pil.imagetk python3-tk tk8.6-blt2.5 blt
-                 libtk8.6)
+                 libtk8.6 libtcl8.6 python3-lxml libxslt1.1 libxml2 libicu72)
 # The image's user: every process runs as flock (uid/gid 990), never as root.
 FLOCK_UID=990
 log() { echo "docker-base: $*" >&2; }
@@ -98,7 +98,7 @@ fi
 t1=$(date +%s)
 # As Debian's own images: no downloaded .debs, no apt lists. The runtime base never runs apt or
 # reads a manual, so it also drops the docs, man pages and translations.
-rm -rf "$ROOT"/var/cache/apt/archives/*.deb "$ROOT"/var/lib/apt/lists/* "$ROOT"/var/log/*.log "$ROOT"/tmp/*
+rm -rf "$ROOT"/var/cache/apt/archives/*.deb "$ROOT"/var/cache/apt/*.bin "$ROOT"/var/lib/apt/lists/* "$ROOT"/var/log/*.log "$ROOT"/tmp/*
 if [ "$KIND" = runtime ]; then
   rm -rf "$ROOT"/usr/share/doc/* "$ROOT"/usr/share/man/* "$ROOT"/usr/share/info/* "$ROOT"/usr/share/locale/* \
          "$ROOT"/var/cache/debconf/*-old "$ROOT"/var/lib/dpkg/*-old
