@@ -10,6 +10,8 @@
 #   --agents-only      no sim, leader, monitor or Discovery Server: a host that flies agents only
 #   --network NAME     join the existing Docker network NAME (`docker network create NAME`) instead
 #                      of a network of the project's own
+#   --host-network     the hosts' own network (network_mode: host): real hosts of a LAN, with
+#                      FLOCK_DISCOVERY_SERVER=ADDRESS:11811 (Docker's names do not cross hosts)
 set -euo pipefail
 N="${1:?usage: $0 VEHICLES [FILE] [--agents LO-HI] [--agents-only] [--network NAME] (VEHICLES 2..200)}"
 [[ "$N" =~ ^[0-9]+$ ]] && [ "$N" -ge 2 ] && [ "$N" -le 200 ] || { echo "compose.sh: VEHICLES is 2..200, not '$N'" >&2; exit 2; }
@@ -18,13 +20,14 @@ NAME="compose-$N.yaml"
 [ "$N" -ne 7 ] || NAME=compose.yaml
 FILE="${2:-$DIR/$NAME}"
 shift $(($# < 2 ? $# : 2))
-LO=2 HI=$N CORE=1 NETWORK=""
+LO=2 HI=$N CORE=1 NETWORK="" HOSTNET=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --agents) [[ "${2:-}" =~ ^([0-9]+)-([0-9]+)$ ]] || { echo "compose.sh: --agents LO-HI" >&2; exit 2; }
               LO=${BASH_REMATCH[1]} HI=${BASH_REMATCH[2]}; shift 2 ;;
     --agents-only) CORE=0; shift ;;
     --network) NETWORK="${2:?--network NAME}"; shift 2 ;;
+    --host-network) HOSTNET=1; shift ;;
     *) echo "compose.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -54,10 +57,11 @@ x-flock: &flock
     dockerfile: docker/Dockerfile
     args:
       BASE: \${FLOCK_BASE:-debian:bookworm}
-  networks: [swarm]
+  $([ "$HOSTNET" -eq 1 ] && echo "network_mode: host" || echo "networks: [swarm]")
   init: true
   environment:
     COMPOSE_PROFILES: \${COMPOSE_PROFILES:-}
+    FLOCK_DISCOVERY_SERVER: \${FLOCK_DISCOVERY_SERVER:-}
   stop_signal: SIGTERM
   stop_grace_period: 10s
   restart: "no"
@@ -112,7 +116,9 @@ EOF
     command: ["flock-docker-entry", "flock-swarm", "--attach", "--vehicles", "$N", "--duration", "\${FLOCK_DURATION:-120}",
               "--start-timeout-s", "90", "--force", "--out", "/runs/\${FLOCK_RUN:-compose}", $common]
 EOF
-  if [ -z "$NETWORK" ]; then
+  if [ "$HOSTNET" -eq 1 ]; then
+    :
+  elif [ -z "$NETWORK" ]; then
     printf '\nnetworks:\n  swarm:\n    driver: bridge\n'
   else
     printf '\n# The network that joins the hosts, made outside compose (docker network create %s).\n' "$NETWORK"

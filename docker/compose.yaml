@@ -23,6 +23,7 @@ x-flock: &flock
   init: true
   environment:
     COMPOSE_PROFILES: ${COMPOSE_PROFILES:-}
+    FLOCK_DISCOVERY_SERVER: ${FLOCK_DISCOVERY_SERVER:-}
   stop_signal: SIGTERM
   stop_grace_period: 10s
   restart: "no"

@@ -3,7 +3,8 @@
 #   scripts/docker-image.sh            registry-free (the default): the runtime base from
 #                                      scripts/docker-base.sh runtime (debootstrap, cached) plus what
 #                                      `cmake --install build --strip` produced from this checkout's
-#                                      release build (built first if needed); no network in the build
+#                                      release build (packages installed and built first if needed);
+#                                      no network in the docker build
 #   scripts/docker-image.sh --compile  docker/Dockerfile: compiles inside Docker FROM debian:bookworm,
 #                                      or FROM flock-base:bookworm (debootstrap) when no registry
 #                                      serves it; its containers need the package archive
@@ -22,6 +23,7 @@ if [ "${1:-}" = "--compile" ]; then
   log "$IMAGE from docker/Dockerfile FROM $base: base $((t1 - t0)) s, build $(($(date +%s) - t1)) s"
 else
   [ -z "${1:-}" ] || { log "usage: $0 [--compile]"; exit 2; }
+  ./scripts/install-deps.sh > /dev/null  # debootstrap and the build's packages (a no-op when present)
   base=$(./scripts/docker-base.sh runtime)
   t1=$(date +%s)
   # This checkout's processes, as the release preset builds them (a no-op when up to date).
