@@ -1,6 +1,8 @@
 #pragma once
-// The DDS node around one vehicle's guidance, shared by flock-agent (a follower: core's
-// controller on k-NN + leader) and flock-leader (its reference path). It keeps the latest own pose
+// The DDS node around one vehicle's guidance (core/guidance.hpp), shared by flock-agent (a
+// follower: core's controller on k-NN + leader) and flock-leader (its reference path). The node owns
+// I/O, timing and the failsafe mode machine; what the vehicle flies, and its role, come from the
+// guidance it is given. It keeps the latest own pose
 // (pose topic; other ids' poses are dropped), the latest state of every other vehicle (state topic) and the
 // mission commands (MissionGate: EMERGENCY_STOP always obeyed; others ordered per writer). It steps on the arrival of its own pose, at most once per 0.8·Δt, and on a
 // 1.5·Δt timer when poses stop: mode machine, neighbours fresher than
@@ -21,12 +23,12 @@
 
 #include <flock/common/flight_setup.hpp>
 #include <flock/core/guidance.hpp>
-#include "flock/common/dds/logging.hpp"
+#include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
-#include "flock/common/dds/mode_machine.hpp"
+#include "flock/common/failsafe/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
-#include "flock/common/dds/run_shell.hpp"
-#include "flock/common/dds/status_file.hpp"
+#include "flock/common/app/run_shell.hpp"
+#include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/validation.hpp"
 
 #include <flock/common/config.hpp>
@@ -39,27 +41,32 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace flock::agent {
 
-struct AgentOptions {
+struct VehicleOptions {
   int id = 2;
-  bool leader = false;       ///< flock-leader: role LEADER, path guidance, no leader to wait for
-  std::string controller;    ///< follower: mrf | vasarhelyi; empty: the preset's
   bool autostart = false;    ///< act as if START had been received
   double id_check_s = 1.0;   ///< listen this long for another writer of our id before starting
   std::string status_file;
 };
 
-class AgentNode {
+/// "agent" for a follower, "leader" for the leader: the node's name in logs and status files.
+constexpr std::string_view node_name(core::Role role) { return role == core::Role::kLeader ? "leader" : "agent"; }
+
+class VehicleNode {
  public:
-  static std::expected<std::unique_ptr<AgentNode>, dds::DdsError> create(const dds::ParticipantOptions& dds,
-                                                                         const config::Preset& preset,
-                                                                         const AgentOptions& options);
-  ~AgentNode();
+  /// A follower or the leader, as `guidance` (config::make_follower_guidance / make_leader_guidance)
+  /// decides: its role() is the vehicle's role.
+  static std::expected<std::unique_ptr<VehicleNode>, dds::DdsError> create(const dds::ParticipantOptions& dds,
+                                                                           const config::Preset& preset,
+                                                                           const VehicleOptions& options,
+                                                                           std::unique_ptr<core::Guidance> guidance);
+  ~VehicleNode();
   /// Runs until `stop`; returns the process exit code.
-  int run(dds::StopSignal& stop);
+  int run(app::StopSignal& stop);
 
  private:
   struct Other {
@@ -71,7 +78,7 @@ class AgentNode {
     bool on_ground = false;  ///< lost and known to be on the ground: out of the clique
   };
 
-  AgentNode(const config::Preset& preset, AgentOptions options, std::unique_ptr<core::Guidance> guidance);
+  VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance);
   std::expected<void, dds::DdsError> connect(const dds::ParticipantOptions& dds);
   std::expected<void, dds::DdsError> check_duplicate_id();
   /// Positions of the other airframes that cannot get out of the way: state lost, or reporting
@@ -93,22 +100,23 @@ class AgentNode {
   Outgoing outgoing_locked(const core::Vec3& velocity_cmd, const core::Vec3& input,
                            const std::vector<int>& neighbours, bool pose_triggered);
   void publish(std::optional<Outgoing> out);
-  void log_transition(const dds::Transition& t, double now_s);
-  dds::Freshness freshness(double now_s) const;
+  void log_transition(const failsafe::Transition& t, double now_s);
+  failsafe::Freshness freshness(double now_s) const;
   /// False while another writer of our id was heard within the last second (during run()).
   bool commanding_locked(double now_s) const;
   void write_status();
 
   config::Preset preset_;
-  AgentOptions options_;
+  VehicleOptions options_;
   std::unique_ptr<core::Guidance> guidance_;
+  const core::Role role_;
   std::shared_ptr<spdlog::logger> log_;
   dds::RejectLog rejects_;
   dds::ValidationLimits limits_;
-  dds::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
-  dds::StatusFile status_;
-  dds::ModeMachine machine_;
-  dds::SampleLossWindow state_loss_;  ///< the other vehicles' state samples lost (link health)
+  app::RateLimiter warn_limit_{std::chrono::milliseconds(2000)};
+  app::StatusFile status_;
+  failsafe::ModeMachine machine_;
+  failsafe::SampleLossWindow state_loss_;  ///< the other vehicles' state samples lost (link health)
   double state_loss_max_ = 0.0;        ///< the highest loss fraction seen, for the status file
   const double dt_s_;
   const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
@@ -147,7 +155,7 @@ class AgentNode {
   bool running_ = false;
   double t0_wall_s_ = 0.0;
   double pose_rx_wall_s_ = 0.0;
-  std::atomic<dds::StopSignal*> wake_{nullptr};
+  std::atomic<app::StopSignal*> wake_{nullptr};
 
   std::unique_ptr<dds::Participant> participant_;
   dds::Writer<msg::UavState> state_writer_;
