@@ -107,5 +107,7 @@ unmount_tree
 tar --numeric-owner --one-file-system -C "$ROOT" -c . \
   | docker import --change 'CMD ["/bin/bash"]' --change 'ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin' \
       - "$IMAGE" > /dev/null
+# Earlier bases of the same kind (another package list) are only untagged if an image still uses them.
+docker images --format '{{.Repository}}:{{.Tag}}' "${IMAGE%%:*}" | grep -vx "$IMAGE" | xargs -r docker rmi > /dev/null 2>&1 || true
 log "$IMAGE made: debootstrap $((ta - t0)) s, apt $((t1 - ta)) s, import $(($(date +%s) - t1)) s, $(docker image inspect -f '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1/1e6}')"
 echo "$IMAGE"

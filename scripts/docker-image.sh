@@ -15,6 +15,7 @@ IMAGE="${FLOCK_IMAGE:-flock:latest}"
 WORK="${FLOCK_DOCKER_WORK:-$PWD/build/docker}"
 log() { echo "docker-image: $*" >&2; }
 t0=$(date +%s)
+previous=$(docker image inspect -f '{{.Id}}' "$IMAGE" 2> /dev/null || true)
 
 if [ "${1:-}" = "--compile" ]; then
   base=$(./scripts/docker-base.sh build)
@@ -42,4 +43,7 @@ else
   docker build -q -f docker/Dockerfile.host --build-arg "BASE=$base" -t "$IMAGE" "$ctx" > /dev/null
   log "$IMAGE from docker/Dockerfile.host FROM $base: base $((t1 - t0)) s, install $((t2 - t1)) s, build $(($(date +%s) - t2)) s"
 fi
+# The image it replaces, unless a container still uses it (no dangling images pile up).
+current=$(docker image inspect -f '{{.Id}}' "$IMAGE")
+[ -z "$previous" ] || [ "$previous" = "$current" ] || docker rmi "$previous" > /dev/null 2>&1 || true
 log "$IMAGE: $(docker image inspect -f '{{.Size}}' "$IMAGE" | awk '{printf "%.0f MB", $1/1e6}')"
