@@ -83,8 +83,8 @@ if ! debootstrap --variant=minbase --cache-dir="$WORK/debs" bookworm "$ROOT" "$M
 fi
 ta=$(date +%s)
 if [ ${#INCLUDE[@]} -gt 0 ]; then
-  # apt in the new tree, through the host's network (debootstrap's own --include resolves
-  # alternatives naively: it pulled gcc, scipy and the Python headers in for matplotlib).
+  # apt in the new tree, through the host's network (debootstrap's own --include pulled gcc, scipy
+  # and the Python headers in for matplotlib).
   log "apt-get install --no-install-recommends ${INCLUDE[*]}"
   if ! chroot "$ROOT" sh -c "export DEBIAN_FRONTEND=noninteractive; apt-get update -q && apt-get install -y -q --no-install-recommends ${INCLUDE[*]}" \
       > "$WORK/apt.log" 2>&1; then
