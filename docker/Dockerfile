@@ -28,10 +28,16 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
  && install -m 755 /src/docker/entry.sh /opt/flock/bin/flock-docker-entry
 
 FROM ${BASE} AS runtime
+# The same packages as scripts/docker-base.sh runtime: python3-munkres, libblas3 and liblapack3
+# keep apt from taking scipy (with pythran, gcc and the boost headers) and OpenBLAS; what no process
+# loads is purged (1.41 GB without both steps).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libspdlog1.10 libfmt9 fastdds-tools python3-matplotlib \
- && rm -rf /var/lib/apt/lists/* \
+      python3-munkres libblas3 liblapack3 \
+ && dpkg --purge --force-depends python3-sympy python3-mpmath unicode-data python3-pil.imagetk python3-tk \
+      tk8.6-blt2.5 blt libtk8.6 libtcl8.6 python3-lxml libxslt1.1 libxml2 libicu72 \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /usr/share/doc/* /usr/share/man/* /usr/share/locale/* \
  && useradd --system --uid 990 --user-group --create-home --home-dir /home/flock flock
 # The install step's layout: /opt/flock/bin and /opt/flock/share/flock/{presets,scenarios,dds,scripts};
 # the binaries find their data relative to themselves.

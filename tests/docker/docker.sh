@@ -258,7 +258,8 @@ multicast)
   PROJECTS+=("$P")
   unset COMPOSE_PROFILES
   export FLOCK_RUN=compose FLOCK_DURATION=30
-  dc "$P" up --no-color --exit-code-from monitor > "$WORK/up.log" 2>&1 || fail "compose up: exit $?: $(tail -20 "$WORK/up.log")"
+  timeout 300 "${COMPOSE[@]}" -p "$P" -f "$SRC/docker/compose.yaml" --project-directory "$SRC/docker" up --no-color --exit-code-from monitor \
+    > "$WORK/up.log" 2>&1 || fail "compose up (at most 300 s): exit $?: $(tail -20 "$WORK/up.log")"
   grep "mission START to all" "$WORK/up.log" > /dev/null || fail "no START: $(tail -20 "$WORK/up.log")"
   grep -E "monitor.*t= +[0-9.]+ s \|" "$WORK/up.log" | tail -2 | sed 's/^/  /'
   python3 - "$FLOCK_RUNS/compose" <<'PY'
