@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 namespace flock::agent {
@@ -18,6 +19,8 @@ namespace {
 double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 /// A second writer of our own id silences our velocity commands until it has been quiet this long.
 constexpr double kDuplicateHoldoffS = 1.0;
+/// A figure of the status file that was not measured: null in its JSON.
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, std::unique_ptr<core::Guidance> guidance)
@@ -50,7 +53,9 @@ std::expected<std::unique_ptr<VehicleNode>, dds::DdsError> VehicleNode::create(c
 }
 
 std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOptions& dds) {
-  auto participant = dds::Participant::create(dds);
+  dds::ParticipantOptions own = dds;
+  own.vehicle_id = static_cast<std::uint32_t>(options_.id);  // with security: the enclave must be this vehicle's
+  auto participant = dds::Participant::create(own);
   if (!participant) return std::unexpected(participant.error());
   participant_ = std::move(*participant);
   const double deadline_s = 3.0 * dt_s_;
@@ -59,6 +64,7 @@ std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOp
   state_cb.on_sample = [this](const msg::UavState& s, const fdds::SampleInfo& i) { on_state(s, i); };
   state_cb.on_liveliness_changed = [this](const auto& s) { on_state_liveliness(s); };
   state_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("state", s.total_count_change); };
+  state_cb.on_rejected = [this](std::uint32_t id, const dds::Rejection& r) { rejects_.reject("state", id, r); };
   if (auto r = participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
     return std::unexpected(r.error());
   }
@@ -148,7 +154,7 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     pose_ = p;
     pose_rx_s_ = mono_now_s();
     pose_rx_wall_s_ = wall_s();
-    if (rx_delay_us_.size() < 100000) rx_delay_us_.push_back((pose_rx_wall_s_ - stamp_s) * 1e6);
+    rx_delay_us_.add((pose_rx_wall_s_ - stamp_s) * 1e6);
     ++pose_seq_;
   }
   if (auto* w = wake_.load()) w->notify();
@@ -357,6 +363,11 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
                                     preset_.failsafe.neighbour_timeout_s);
     others.push_back(core::predict_neighbour(dds::to_core(o.state, planar), lag_s, dt_s_));
   }
+  // An airframe whose pose is published but whose state was never heard (its process is not up,
+  // or, with DDS-Security, the two never authenticated) is an obstacle at its pose, as a lost one.
+  for (const auto& [id, unseen] : unseen_airframes_locked()) {
+    if (auto obstacle = core::clique_member(unseen, self.position_m, obstacle_range_m_, planar)) others.push_back(*obstacle);
+  }
 
   core::Vec3 v = core::Vec3::Zero();
   core::Vec3 u = core::Vec3::Zero();
@@ -416,6 +427,25 @@ std::vector<core::Vec3> VehicleNode::passive_airframes_locked(double now_s, bool
     if (planar) position_m.z() = 0.0;
     out.push_back(position_m);
   }
+  for (const auto& [id, unseen] : unseen_airframes_locked()) {
+    if (core::known_on_ground(unseen)) continue;
+    core::Vec3 position_m = *unseen.latest_pose_position_m;
+    if (planar) position_m.z() = 0.0;
+    out.push_back(position_m);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::uint32_t, core::OtherVehicle>> VehicleNode::unseen_airframes_locked() const {
+  std::vector<std::pair<std::uint32_t, core::OtherVehicle>> out;
+  for (const auto& [id, position_m] : other_pose_m_) {
+    if (others_.contains(id)) continue;
+    core::OtherVehicle unseen;
+    unseen.last_state.id = static_cast<int>(id);
+    unseen.last_state.position_m = position_m;
+    unseen.latest_pose_position_m = position_m;
+    out.emplace_back(id, unseen);
+  }
   return out;
 }
 
@@ -471,10 +501,9 @@ void VehicleNode::write_status() {
   status_.set("steps", static_cast<double>(steps_));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("samples_rejected", static_cast<double>(rejects_.total()));
-  status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(-1.0));
+  status_.set("state_loss_fraction", state_loss_.loss_fraction(mono_now_s()).value_or(kNotMeasured));
   status_.set("state_loss_fraction_max", state_loss_max_);
-  for (auto r : {dds::RejectReason::kNotFinite, dds::RejectReason::kOutOfRange, dds::RejectReason::kBadId,
-                 dds::RejectReason::kDuplicateId}) {
+  for (auto r : dds::kRejectReasons) {
     status_.set("rejected_" + std::string(dds::to_string(r)), static_cast<double>(rejects_.count(r)));
   }
   int alive = 0;
@@ -482,14 +511,9 @@ void VehicleNode::write_status() {
   status_.set("others_alive", alive);
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return -1.0;
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  status_.set("pose_rx_delay_us_median", median(rx_delay_us_));
-  status_.set("wake_delay_us_median", median(wake_delay_us_));
-  status_.set("step_us_median", median(step_us_));
+  status_.set("pose_rx_delay_us_median", rx_delay_us_.median());
+  status_.set("wake_delay_us_median", wake_delay_us_.median());
+  status_.set("step_us_median", step_us_.median());
   status_.write();
 }
 
@@ -524,9 +548,9 @@ int VehicleNode::run(app::StopSignal& stop) {
       std::optional<Outgoing> out;
       {
         std::lock_guard lock(mutex_);
-        if (triggered && wake_delay_us_.size() < 100000) wake_delay_us_.push_back((now - pose_rx_s_) * 1e6);
+        if (triggered) wake_delay_us_.add((now - pose_rx_s_) * 1e6);
         out = step_locked(now, triggered);
-        if (step_us_.size() < 100000) step_us_.push_back((mono_now_s() - now) * 1e6);
+        step_us_.add((mono_now_s() - now) * 1e6);
         stepped_pose_seq_ = pose_seq_;
       }
       publish(std::move(out));

@@ -1,3 +1,5 @@
+#include <flock/common/config.hpp>
+
 #include "flock/common/dds/cli.hpp"
 
 #include "flock/common/app/cli.hpp"
@@ -23,17 +25,40 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--scenario", o.scenario,
                  "Scenario name or .conf path (config/scenarios) on top of the preset, as flock-experiment's "
                  "--scenario (default: the preset's own scenario and path)");
+  app.add_option("--set", o.sets,
+                 "Override a preset key, section.key=value (repeatable; applied after --preset and --scenario; "
+                 "every process of one swarm needs the same)");
   app.add_option("--dds-drop-data-percent", o.drop_data_percent,
                  "Fault injection: drop this % of the DDS data messages sent (needs a UDP-only profile)")
       ->check(CLI::Range(0, 100));
   app.add_option("--dds-state-delay-s", o.state_delay_s, "Fault injection: deliver every state sample this late")
       ->check(app::finite_in(0.0, 1.0));
+  app.add_option("--security", o.security_enclave,
+                 "DDS-Security enclave DIR/enclaves/NAME (scripts/keystore.sh; docs/security.md); default "
+                 "$FLOCK_SECURITY_ENCLAVE, none: no security")
+      ->envname("FLOCK_SECURITY_ENCLAVE");
+  app.add_flag("--require-security", o.require_security,
+               "Refuse to start without a --security enclave (also $FLOCK_REQUIRE_SECURITY=1, or "
+               "require-security = true in a --config file)")
+      ->envname("FLOCK_REQUIRE_SECURITY");
+}
+
+std::expected<config::Preset, config::ConfigError> load_preset(const CommonOptions& o) {
+  config::ConfigTable overrides;
+  for (const auto& s : o.sets)
+    if (auto ok = config::add_override(overrides, s); !ok) return std::unexpected(ok.error());
+  return config::load_preset(o.preset, o.scenario, overrides);
 }
 
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,
                                                                     const std::string& node_name) {
   if (auto lvl = app::set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
   if (auto named = check_swarm_name(Naming{o.ros2_names, o.swarm}); !named) return std::unexpected(named.error());
+  if (o.require_security && o.security_enclave.empty()) {
+    return std::unexpected(node_name + ": --require-security is set but no enclave is given: pass --security "
+                                       "DIR/enclaves/NAME or set FLOCK_SECURITY_ENCLAVE (make one with "
+                                       "scripts/keystore.sh; docs/security.md)");
+  }
   ParticipantOptions p;
   p.domain_id = o.domain_id;
   p.swarm = o.swarm;
@@ -43,6 +68,7 @@ std::expected<ParticipantOptions, std::string> apply_common_options(const Common
   p.ros2_names = o.ros2_names;
   p.drop_data_percent = o.drop_data_percent;
   p.state_delay_s = o.state_delay_s;
+  p.security_enclave = o.security_enclave;
   return p;
 }
 

@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 namespace flock::swarm {
 
@@ -86,9 +88,29 @@ bool Supervisor::start(const ChildSpec& spec) {
   rec.pid = pid;
   rec.running = true;
   rec.expected_exit = false;
+  rec.exit_code = -1;
   ++rec.starts;
   log_->info("started {} (pid {}), log {}", spec.name, pid, log_path);
   return true;
+}
+
+int Supervisor::run_to_end(const ChildSpec& spec, double timeout_s) {
+  if (!start(spec)) return -1;
+  ChildRecord& rec = children_.at(spec.name);
+  rec.expected_exit = true;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (rec.running && std::chrono::steady_clock::now() < until) {
+    reap();
+    if (rec.running) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!rec.running) return rec.exit_code;
+  log_->error("{} (pid {}) still running after {:.0f} s: SIGKILL", spec.name, rec.pid, timeout_s);
+  ::kill(rec.pid, SIGKILL);
+  while (rec.running) {
+    reap();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
 }
 
 bool Supervisor::restart(const std::string& name) {
@@ -105,6 +127,23 @@ bool Supervisor::kill(const std::string& name) {
   return ::kill(it->second.pid, SIGKILL) == 0;
 }
 
+namespace {
+/// The last line of a child's log that reports an error (spdlog's "[error]"), else its last two
+/// non-empty lines (a message printed before logging started, such as CLI11's "The following
+/// argument was not expected: --x" and "Run with --help ..."); empty when there are none.
+std::string last_error_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, before_last, last, last_error;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    before_last = std::exchange(last, line);
+    if (line.find("[error]") != std::string::npos || line.find("[critical]") != std::string::npos) last_error = line;
+  }
+  if (!last_error.empty()) return last_error;
+  return before_last.empty() ? last : before_last + " " + last;
+}
+}  // namespace
+
 int Supervisor::reap() {
   int unexpected = 0;
   int status = 0;
@@ -115,12 +154,15 @@ int Supervisor::reap() {
       rec.running = false;
       rec.last_exit = WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                                         : "signal " + std::to_string(WTERMSIG(status));
+      rec.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       if (rec.expected_exit) {
         log_->info("{} (pid {}) ended: {}", name, pid, rec.last_exit);
       } else {
         ++unexpected;
         ++unexpected_;
-        log_->error("{} (pid {}) died: {}; see {}/{}.log", name, pid, rec.last_exit, log_dir_, name);
+        rec.reason = last_error_line(log_dir_ + "/" + name + ".log");
+        log_->error("{} (pid {}) died: {}{}{}; see {}/{}.log", name, pid, rec.last_exit, rec.reason.empty() ? "" : ": ",
+                    rec.reason, log_dir_, name);
       }
     }
   }
