@@ -24,7 +24,7 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
       -DFLOCK_BUILD_TESTS=OFF -DFLOCK_BUILD_BENCH=OFF -DFLOCK_WITH_DDS=ON \
  && cmake --build /build -j"$(nproc)" \
  && cmake --install /build --prefix /opt/flock --strip \
- && cd /opt/flock/bin && rm -f flock-experiment flock-mocap-bridge flock-tello-bridge \
+ && cd /opt/flock/bin && rm -rf flock-experiment flock-mocap-bridge flock-tello-bridge flock-view ../share/flock/view \
  && install -m 755 /src/docker/entry.sh /opt/flock/bin/flock-docker-entry
 
 FROM ${BASE} AS runtime

@@ -36,8 +36,10 @@ else
   ctx="$WORK/context"
   rm -rf "$ctx"
   cmake --install build --prefix "$ctx/opt/flock" --strip > /dev/null
-  # Only what the swarm's containers run: no bridges, no in-process runner.
-  rm -f "$ctx"/opt/flock/bin/{flock-experiment,flock-mocap-bridge,flock-tello-bridge}
+  # Only what the swarm's containers run (no bridges, no in-process runner, no viewer).
+  find "$ctx/opt/flock/bin" -mindepth 1 -maxdepth 1 \
+    ! -name flock-sim ! -name flock-agent ! -name flock-leader ! -name flock-swarm ! -name flock-ctl -exec rm -rf {} +
+  rm -rf "$ctx/opt/flock/share/flock/view"
   install -m 755 docker/entry.sh "$ctx/opt/flock/bin/flock-docker-entry"
   t2=$(date +%s)
   docker build -q -f docker/Dockerfile.host --build-arg "BASE=$base" -t "$IMAGE" "$ctx" > /dev/null

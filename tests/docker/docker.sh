@@ -46,7 +46,7 @@ IMAGE=flock:latest
   for b in flock-agent flock-ctl flock-docker-entry flock-leader flock-sim flock-swarm; do
     echo "$out" | sed -n 2p | grep -qw -- "$b" || fail "$b missing from /opt/flock/bin"
   done
-  for b in flock-experiment flock-mocap-bridge flock-tello-bridge; do
+  for b in flock-experiment flock-mocap-bridge flock-tello-bridge flock-view; do
     echo "$out" | sed -n 2p | grep -qw -- "$b" && fail "$b is in the image; the swarm does not run it"
   done
   echo "$out" | grep -q help-ok || fail "flock-swarm --help does not run in the image"
