@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy python3-websockets chromium curl
   iproute2 procps openssl libssl-dev
+  debootstrap
 )
 missing=()
 for p in "${packages[@]}"; do
