@@ -41,6 +41,7 @@ emit() {
 # From the repository root, after \`bash scripts/docker-image.sh\` (the image flock:latest):
 #   docker-compose -f docker/$NAME up                              # or \`docker compose\` (v2)
 #   COMPOSE_PROFILES=discovery docker-compose -f docker/$NAME up   # with a Discovery Server
+#   COMPOSE_PROFILES=view docker-compose -f docker/$NAME up        # with flock-view on the host's port 8765
 # The monitor waits for the $N vehicles, sends START, prints \`t | modes | order | d_min\` each
 # second and writes its run folder (timeseries.csv, summary.json, supervisor.json, plots) to
 # ./runs/compose (\$FLOCK_RUNS/\$FLOCK_RUN). Every process runs through flock-docker-entry
@@ -115,6 +116,18 @@ EOF
     stop_grace_period: 60s
     command: ["flock-docker-entry", "flock-swarm", "--attach", "--vehicles", "$N", "--duration", "\${FLOCK_DURATION:-120}",
               "--start-timeout-s", "90", "--force", "--out", "/runs/\${FLOCK_RUN:-compose}", $common]
+EOF
+  [ "$CORE" -eq 1 ] && cat <<EOF
+
+  # flock-view (docs/view.md), only with COMPOSE_PROFILES=view: the live page at
+  # http://127.0.0.1:\${FLOCK_VIEW_PORT:-8765}/ on the host (Foxglove: ws://127.0.0.1:8765).
+  view:
+    <<: *flock
+    profiles: [view]
+    depends_on: [sim]
+    ports:
+      - "127.0.0.1:\${FLOCK_VIEW_PORT:-8765}:8765"
+    command: ["flock-docker-entry", "flock-view", "--bind", "0.0.0.0", "--port", "8765", $common]
 EOF
   if [ "$HOSTNET" -eq 1 ]; then
     :

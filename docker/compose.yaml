@@ -3,6 +3,7 @@
 # From the repository root, after `bash scripts/docker-image.sh` (the image flock:latest):
 #   docker-compose -f docker/compose.yaml up                              # or `docker compose` (v2)
 #   COMPOSE_PROFILES=discovery docker-compose -f docker/compose.yaml up   # with a Discovery Server
+#   COMPOSE_PROFILES=view docker-compose -f docker/compose.yaml up        # with flock-view on the host's port 8765
 # The monitor waits for the 7 vehicles, sends START, prints `t | modes | order | d_min` each
 # second and writes its run folder (timeseries.csv, summary.json, supervisor.json, plots) to
 # ./runs/compose ($FLOCK_RUNS/$FLOCK_RUN). Every process runs through flock-docker-entry
@@ -83,6 +84,16 @@ services:
     stop_grace_period: 60s
     command: ["flock-docker-entry", "flock-swarm", "--attach", "--vehicles", "7", "--duration", "${FLOCK_DURATION:-120}",
               "--start-timeout-s", "90", "--force", "--out", "/runs/${FLOCK_RUN:-compose}", "--domain", "${FLOCK_DOMAIN:-7}", "--swarm", "${FLOCK_SWARM:-compose}", "--preset", "${FLOCK_PRESET:-paper-tuned}", "--log-level", "${FLOCK_LOG_LEVEL:-info}"]
+
+  # flock-view (docs/view.md), only with COMPOSE_PROFILES=view: the live page at
+  # http://127.0.0.1:${FLOCK_VIEW_PORT:-8765}/ on the host (Foxglove: ws://127.0.0.1:8765).
+  view:
+    <<: *flock
+    profiles: [view]
+    depends_on: [sim]
+    ports:
+      - "127.0.0.1:${FLOCK_VIEW_PORT:-8765}:8765"
+    command: ["flock-docker-entry", "flock-view", "--bind", "0.0.0.0", "--port", "8765", "--domain", "${FLOCK_DOMAIN:-7}", "--swarm", "${FLOCK_SWARM:-compose}", "--preset", "${FLOCK_PRESET:-paper-tuned}", "--log-level", "${FLOCK_LOG_LEVEL:-info}"]
 
 networks:
   swarm:

@@ -29,17 +29,17 @@ else
   t1=$(date +%s)
   # This checkout's processes, as the release preset builds them (a no-op when up to date).
   if [ -f build/CMakeCache.txt ]; then
-    cmake --build build --target flock-sim flock-agent flock-leader flock-swarm flock-ctl > /dev/null
+    cmake --build build --target flock-sim flock-agent flock-leader flock-swarm flock-ctl flock-view > /dev/null
   else
     ./scripts/build.sh > /dev/null
   fi
   ctx="$WORK/context"
   rm -rf "$ctx"
   cmake --install build --prefix "$ctx/opt/flock" --strip > /dev/null
-  # Only what the swarm's containers run (no bridges, no in-process runner, no viewer).
+  # Only what the swarm's containers run (no bridges, no in-process runner).
   find "$ctx/opt/flock/bin" -mindepth 1 -maxdepth 1 \
-    ! -name flock-sim ! -name flock-agent ! -name flock-leader ! -name flock-swarm ! -name flock-ctl -exec rm -rf {} +
-  rm -rf "$ctx/opt/flock/share/flock/view"
+    ! -name flock-sim ! -name flock-agent ! -name flock-leader ! -name flock-swarm ! -name flock-ctl ! -name flock-view \
+    -exec rm -rf {} +
   install -m 755 docker/entry.sh "$ctx/opt/flock/bin/flock-docker-entry"
   t2=$(date +%s)
   docker build -q -f docker/Dockerfile.host --build-arg "BASE=$base" -t "$IMAGE" "$ctx" > /dev/null

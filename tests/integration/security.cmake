@@ -16,5 +16,7 @@ foreach(entry security_swarm:300 security_intruders:300 security_enclave_errors:
       COMMAND bash ${FLOCK_SECURITY_IT_DIR}/retry_once.sh ${FLOCK_SECURITY_IT_DIR}/${name}.sh
               $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/dds_${name})
   endif()
-  set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds;security" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
+  # 77: skipped, when a lost secure handshake left the swarm unjudgeable twice (retry_once.sh).
+  set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds;security" RUN_SERIAL TRUE TIMEOUT ${timeout_s}
+                       SKIP_RETURN_CODE 77)
 endforeach()

@@ -86,21 +86,57 @@ CHROME=$(command -v chromium || true)
 if [ -z "$CHROME" ]; then
   echo "skip: no chromium for the browser check (scripts/install-deps.sh installs it)"
 else
-  # --virtual-time-budget lets the page run its script (the WebSocket and the frames) before the DOM is read.
-  flags=(--headless --no-sandbox --disable-gpu --disable-dev-shm-usage --user-data-dir="$WORK/chromium" --virtual-time-budget=8000)
-  timeout 90 "$CHROME" "${flags[@]}" --dump-dom "http://127.0.0.1:$PORT/" > "$WORK/dom.html" 2> "$WORK/chromium.log" || true
-  timeout 90 "$CHROME" "${flags[@]}" --window-size=1400,900 --screenshot="$WORK/view.png" "http://127.0.0.1:$PORT/" \
-    >> "$WORK/chromium.log" 2>&1 || true
-  "$PY" - "$WORK/dom.html" <<'PYDOM' || fail "the browser did not draw the swarm (see $WORK/dom.html)"
-import html, json, re, sys
-m = re.search(r'<pre id="state">([^<]*)</pre>', open(sys.argv[1]).read())
-assert m, "no #state element"
-state = json.loads(html.unescape(m.group(1)))
-assert state["vehicles"] == 5 and sorted(state["ids"]) == [1, 2, 3, 4, 5], state
-assert state["orderPoints"] >= 2, state
-assert sum(state["modes"].values()) == 5, state
-print(f"ok:   chromium drew {state['vehicles']} vehicles ({state['modes']}), {state['orderPoints']} order points")
-PYDOM
+  # The browser is driven over the DevTools protocol (its WebSocket, from Python): load the page,
+  # read the page's own state (window.flockView) in real time until the swarm is drawn, then take
+  # a screenshot of what it drew.
+  CDP_PORT=$("$PY" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  "$CHROME" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --user-data-dir="$WORK/chromium" \
+    --remote-debugging-address=127.0.0.1 --remote-debugging-port="$CDP_PORT" --window-size=1400,900 about:blank \
+    > "$WORK/chromium.log" 2>&1 &
+  PIDS+=($!)
+  "$PY" - "$CDP_PORT" "http://127.0.0.1:$PORT/" "$WORK/view.png" <<'PYCDP' || fail "the browser did not draw the swarm (see $WORK/chromium.log)"
+import asyncio, base64, json, sys, time, urllib.request
+import websockets
+cdp_port, url, png = sys.argv[1], sys.argv[2], sys.argv[3]
+deadline = time.time() + 30
+while True:  # the DevTools endpoint comes up with the browser
+    try:
+        targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{cdp_port}/json/list", timeout=2))
+        page = next(t for t in targets if t["type"] == "page")
+        break
+    except Exception:
+        if time.time() > deadline:
+            raise SystemExit("no DevTools page target")
+        time.sleep(0.3)
+async def main():
+    async with websockets.connect(page["webSocketDebuggerUrl"], max_size=None) as ws:
+        n = 0
+        async def call(method, **params):
+            nonlocal n
+            n += 1
+            await ws.send(json.dumps({"id": n, "method": method, "params": params}))
+            while True:
+                r = json.loads(await asyncio.wait_for(ws.recv(), 20))
+                if r.get("id") == n:
+                    return r["result"]
+        await call("Page.navigate", url=url)
+        state, end = None, time.time() + 40
+        expr = "JSON.stringify(window.flockView ? {frames: flockView.frames, vehicles: flockView.vehicles, modes: flockView.modes, orderPoints: flockView.orderPoints, ids: flockView.last ? flockView.last.vehicles.map(v => v.id) : []} : null)"
+        while time.time() < end:
+            r = await call("Runtime.evaluate", expression=expr, returnByValue=True)
+            state = json.loads(r["result"].get("value") or "null")
+            if state and state["vehicles"] == 5 and state["orderPoints"] >= 10:
+                break
+            await asyncio.sleep(0.5)
+        assert state and state["vehicles"] == 5 and sorted(state["ids"]) == [1, 2, 3, 4, 5], state
+        assert state["orderPoints"] >= 10 and sum(state["modes"].values()) == 5, state
+        dom = await call("Runtime.evaluate", expression="document.getElementById('state').textContent", returnByValue=True)
+        assert json.loads(dom["result"]["value"])["vehicles"] == 5, "the DOM's #state disagrees"
+        shot = await call("Page.captureScreenshot", format="png")
+        open(png, "wb").write(base64.b64decode(shot["data"]))
+        print(f"ok:   chromium drew {state['vehicles']} vehicles ({state['modes']}), {state['orderPoints']} order points after {state['frames']} frames")
+asyncio.run(main())
+PYCDP
   [ -s "$WORK/view.png" ] || fail "no screenshot"
   echo "ok:   screenshot $WORK/view.png ($(stat -c %s "$WORK/view.png") bytes)"
 fi
