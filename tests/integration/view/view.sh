@@ -13,8 +13,8 @@ DOM=$((148 + DOMAIN_SHIFT))
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
 PORT=$("$PY" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 40 --out "$WORK/run" --domain "$DOM" --swarm it-view \
-  --no-plot --view --view-port "$PORT" > "$WORK/swarm.out" 2>&1 &
+"$BIN/flock-swarm" --vehicles 5 --preset paper-tuned --duration 70 --out "$WORK/run" --domain "$DOM" --swarm it-view \
+  --no-plot --view --view-port "$PORT" --view-arg=--client-buffer-kib --view-arg=4 > "$WORK/swarm.out" 2>&1 &
 PIDS+=($!)
 SWARM=$!
 grep_wait() {  # grep_wait PATTERN FILE SECONDS
@@ -75,9 +75,61 @@ async def foxglove():
         assert got[12]["vehicles"] == 5 and 0.0 <= got[12]["order"] <= 1.0, got[12]
         await ws.send(json.dumps({"op": "unsubscribe", "subscriptionIds": [11, 12]}))
     print(f"ok:   Foxglove client: serverInfo, advertise, SceneUpdate with {len(ids)} entities, metrics")
+async def abuse():
+    # Malformed messages on both protocols: ignored (read-only server), the connection lives on.
+    async with websockets.connect(url) as ws:
+        await ws.recv()
+        for junk in ["not json", "{\"op\": \"subscribe\"}", "[1, 2", "\u0000" * 100, "{}" * 10000]:
+            await ws.send(junk)
+        await ws.send(b"\x00\xff binary junk")
+        assert json.loads(await asyncio.wait_for(ws.recv(), 10))["type"] == "frame"
+    async with websockets.connect(url, subprotocols=["foxglove.websocket.v1"]) as ws:
+        await ws.recv(); await ws.recv()
+        for junk in [{"op": "subscribe", "subscriptions": "x"}, {"op": "subscribe", "subscriptions": [{"id": -1, "channelId": 1}]},
+                     {"op": "subscribe", "subscriptions": [{"id": 1, "channelId": 99}]}, {"op": "unsubscribe", "subscriptionIds": [None]},
+                     {"op": "advertise", "channels": []}, {"op": 5}]:
+            await ws.send(json.dumps(junk))
+        await ws.send(json.dumps({"op": "subscribe", "subscriptions": [{"id": 3, "channelId": 2}]}))
+        m = await asyncio.wait_for(ws.recv(), 10)
+        assert isinstance(m, bytes) and struct.unpack_from("<I", m, 1)[0] == 3
+    print("ok:   malformed messages on both protocols are ignored; the connections keep working")
+    # 20 clients at once, each gets frames.
+    async def one():
+        async with websockets.connect(url) as ws:
+            await ws.recv()
+            return json.loads(await asyncio.wait_for(ws.recv(), 15))["type"]
+    kinds = await asyncio.gather(*[one() for _ in range(20)])
+    assert kinds == ["frame"] * 20, kinds
+    print("ok:   20 clients at once each got frames")
 asyncio.run(plain())
 asyncio.run(foxglove())
+asyncio.run(abuse())
 PYCLIENT
+# A client that never reads: once its unsent bytes pass --client-buffer-kib (4 KiB here, 256 by
+# default) the server keeps one frame waiting for it and drops the older ones (its memory stays
+# bounded); everyone else is unaffected.
+VIEW_PID=$(pgrep -f "flock-view .*--port $PORT" | head -1)
+[ -n "$VIEW_PID" ] || fail "no flock-view process"
+rss_kb() { awk '/VmRSS/ {print $2}' "/proc/$VIEW_PID/status"; }
+RSS0=$(rss_kb)
+"$PY" - "$PORT" <<'PYSTALL' &
+import base64, os, socket, sys, time
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connect: a small window
+s.connect(("127.0.0.1", int(sys.argv[1])))
+key = base64.b64encode(os.urandom(16)).decode()
+s.sendall(f"GET / HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
+time.sleep(60)  # and never read
+PYSTALL
+STALL=$!
+PIDS+=($STALL)
+wait_for "any(int(n) > 0 for n in re.findall(r'(\\d+) dropped', out('run/logs/view.log')))" 40 \
+  "flock-view dropped frames for the client that never reads"
+RSS1=$(rss_kb)
+echo "ok:   a client that never reads: frames dropped for it, flock-view RSS ${RSS0} kB -> ${RSS1} kB"
+[ "$RSS1" -lt $((RSS0 + 20000)) ] || fail "flock-view grew by more than 20 MB with a stalled client (${RSS0} -> ${RSS1} kB)"
+curl -sf "http://127.0.0.1:$PORT/" > /dev/null || fail "the page stopped being served beside the stalled client"
+kill "$STALL" 2>/dev/null || true
 check 'len(json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == 5' "the view shows the 5 vehicles"
 check 'sorted(v["mode"] for v in json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == sorted(st(n)["mode"] for n in ["leader", "agent-2", "agent-3", "agent-4", "agent-5"])' \
   "… in the modes their own status files report"

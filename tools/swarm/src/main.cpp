@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   bool view = false;
   app.add_flag("--view", view, "Start flock-view beside the run and print its URL (http://127.0.0.1:8765/)");
   app.add_option("--view-port", o.view_port, "Port of --view (default 8765)")->check(CLI::Range(1, 65535));
+  app.add_option("--view-arg", o.view_args, "Extra flag passed to flock-view (repeatable)");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Skip the plots (CSV and JSON only)");
   if (auto rc = flock::app::parse_command_line(app, argc, argv)) return *rc;

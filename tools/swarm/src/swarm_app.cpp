@@ -231,6 +231,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   if (o.view_port > 0) {
     ChildSpec view = child("view", "flock-view");
     view.args.insert(view.args.end(), {"--port", std::to_string(o.view_port)});
+    view.args.insert(view.args.end(), o.view_args.begin(), o.view_args.end());
     if (!sup.start(view)) return 1;
     std::printf("flock-view: http://127.0.0.1:%d/ (Foxglove: ws://127.0.0.1:%d)\n", o.view_port, o.view_port);
     std::fflush(stdout);

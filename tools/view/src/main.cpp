@@ -29,7 +29,12 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--port", server.port, "TCP port of the page and the WebSocket")->capture_default_str()->check(CLI::Range(1, 65535));
   app.add_option("--rate-hz", rate_hz, "Updates pushed per second")->capture_default_str()->check(app::finite_in(1.0, 30.0));
+  std::size_t client_buffer_kib = server.max_buffered_bytes / 1024;
+  app.add_option("--client-buffer-kib", client_buffer_kib,
+                 "Unsent KiB per client above which its newest frame waits (older waiting frames are dropped)")
+      ->capture_default_str()->check(CLI::Range(1, 65536));
   if (auto rc = app::parse_command_line(app, argc, argv)) return *rc;
+  server.max_buffered_bytes = client_buffer_kib * 1024;
   app::StopSignal stop;
   app::install_stop_handlers(stop);
 

@@ -111,21 +111,24 @@ struct Server::Impl {
   void on_message(Hdl hdl, WsServer::message_ptr msg) {
     // Plain clients have nothing to say (read-only); Foxglove clients subscribe and unsubscribe.
     Json j = Json::parse(msg->get_payload(), nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("op")) return;
+    if (j.is_discarded() || !j.is_object() || !j.contains("op") || !j["op"].is_string()) return;
     std::lock_guard<std::mutex> lock(mutex);
     auto it = clients.find(hdl);
     if (it == clients.end() || !it->second.foxglove) return;
-    const std::string op = j.value("op", "");
+    const std::string op = j["op"].get<std::string>();
     if (op == "subscribe" && j["subscriptions"].is_array()) {
       for (const auto& s : j["subscriptions"]) {
-        if (!s.is_object() || !s["id"].is_number_unsigned() || !s["channelId"].is_number_integer()) continue;
-        const int channel = s["channelId"].get<int>();
+        if (!s.is_object() || !s.contains("id") || !s.contains("channelId")) continue;
+        const Json& id = s.at("id");
+        const Json& channel_id = s.at("channelId");
+        if (!id.is_number_unsigned() || id.get<std::uint64_t>() > 0xffffffffu || !channel_id.is_number_integer()) continue;
+        const auto channel = channel_id.get<std::int64_t>();
         if (channel < kSceneChannel || channel > kVehiclesChannel) continue;
-        it->second.subscriptions[s["id"].get<std::uint32_t>()] = channel;
+        it->second.subscriptions[id.get<std::uint32_t>()] = static_cast<int>(channel);
       }
     } else if (op == "unsubscribe" && j["subscriptionIds"].is_array()) {
       for (const auto& id : j["subscriptionIds"]) {
-        if (!id.is_number_unsigned()) continue;
+        if (!id.is_number_unsigned() || id.get<std::uint64_t>() > 0xffffffffu) continue;
         it->second.subscriptions.erase(id.get<std::uint32_t>());
         it->second.pending_fox.erase(id.get<std::uint32_t>());
       }
@@ -176,12 +179,30 @@ std::unique_ptr<Server> Server::start(Options options, std::string& error) {
   s.init_asio(ec);
   if (ec) return error = "websocket server: " + ec.message(), nullptr;
   s.set_reuse_addr(true);
+  // The kernel holds no more for a client than the server does (--client-buffer-kib): a slow
+  // client then gets the newest frame, not a backlog of old ones queued in its socket.
+  // (After accept: the socket of socket_init is not open yet.)
+  s.set_tcp_post_init_handler([raw](Hdl h) {
+    websocketpp::lib::error_code ec;
+    auto con = raw->server.get_con_from_hdl(h, ec);
+    if (ec || !con) return;
+    asio::error_code e;
+    auto& socket = con->get_raw_socket();
+    socket.set_option(asio::socket_base::send_buffer_size(static_cast<int>(raw->options.max_buffered_bytes)), e);
+    socket.set_option(asio::ip::tcp::no_delay(true), e);
+  });
   s.set_http_handler([raw](Hdl h) { raw->on_http(h); });
   s.set_validate_handler([raw](Hdl h) { return raw->on_validate(h); });
   s.set_open_handler([raw](Hdl h) { raw->on_open(h); });
   s.set_close_handler([raw](Hdl h) { raw->on_close(h); });
   s.set_fail_handler([raw](Hdl h) { raw->on_close(h); });
-  s.set_message_handler([raw](Hdl h, WsServer::message_ptr m) { raw->on_message(h, std::move(m)); });
+  s.set_message_handler([raw](Hdl h, WsServer::message_ptr m) {
+    try {
+      raw->on_message(h, std::move(m));
+    } catch (const std::exception&) {
+      // A client's malformed message: ignored (an exception here would end the server thread).
+    }
+  });
   asio::error_code aec;
   const auto address = asio::ip::make_address(raw->options.bind_address, aec);
   if (aec) return error = "--bind '" + raw->options.bind_address + "' is not an IP address: " + aec.message(), nullptr;

@@ -45,6 +45,7 @@ struct SwarmOptions {
   /// folder, one enclave per child and one (operator) for the monitor; removed at the end.
   bool secure = false;
   int view_port = 0;  ///< > 0: start flock-view beside the run on this port (loopback)
+  std::vector<std::string> view_args;  ///< extra flags for flock-view
   std::string keystore_dir;  ///< with secure: make the keystore here (a new folder) and keep it; empty: a temporary one
 };
 
