@@ -43,14 +43,14 @@ IMAGE=flock:latest
   out=$(docker run --rm "$IMAGE" sh -c 'id -u; echo $(ls /opt/flock/bin); echo $(ls /opt/flock/share/flock); flock-swarm --help > /dev/null && echo help-ok')
   echo "$out" | sed 's/^/  /'
   [ "$(echo "$out" | sed -n 1p)" != 0 ] || fail "a container runs as root"
-  for b in flock-agent flock-ctl flock-docker-entry flock-leader flock-sim flock-swarm; do
+  for b in flock-agent flock-ctl flock-docker-entry flock-leader flock-sim flock-swarm flock-view; do
     echo "$out" | sed -n 2p | grep -qw -- "$b" || fail "$b missing from /opt/flock/bin"
   done
-  for b in flock-experiment flock-mocap-bridge flock-tello-bridge flock-view; do
+  for b in flock-experiment flock-mocap-bridge flock-tello-bridge; do
     echo "$out" | sed -n 2p | grep -qw -- "$b" && fail "$b is in the image; the swarm does not run it"
   done
   echo "$out" | grep -q help-ok || fail "flock-swarm --help does not run in the image"
-  ok "the five processes and the entry script, their data ($(echo "$out" | sed -n 3p)), no bridges"
+  ok "the five processes, flock-view and the entry script, their data ($(echo "$out" | sed -n 3p)), no bridges"
   docker run --rm "$IMAGE" python3 -c 'import matplotlib; matplotlib.use("Agg"); import matplotlib.pyplot' \
     || fail "matplotlib (the monitor's plots) does not import"
   ok "matplotlib imports (Agg)"
