@@ -8,7 +8,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  python3 python3-matplotlib python3-numpy python3-websockets chromium curl
+  python3 python3-matplotlib python3-numpy python3-websockets chromium
   iproute2 procps openssl libssl-dev
   debootstrap
 )

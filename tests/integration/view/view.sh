@@ -25,10 +25,24 @@ grep_wait "flock-view: http://127.0.0.1:$PORT/" "$WORK/swarm.out" 30
 echo "ok:   flock-swarm --view printed the URL"
 grep_wait "^t= *8.0 s" "$WORK/swarm.out" 90
 
-curl -sf "http://127.0.0.1:$PORT/" > "$WORK/page.html" || fail "GET / failed"
+# http_status PATH [OUT]: the status of GET http://127.0.0.1:PORT/PATH (the body to OUT), from Python.
+http_status() {
+  "$PY" - "http://127.0.0.1:$PORT$1" "${2:-/dev/null}" <<'PYGET'
+import sys, urllib.error, urllib.request
+try:
+    r = urllib.request.urlopen(sys.argv[1], timeout=10)
+    open(sys.argv[2], "wb").write(r.read())
+    print(r.status)
+except urllib.error.HTTPError as e:
+    print(e.code)
+except OSError:
+    print(0)
+PYGET
+}
+[ "$(http_status / "$WORK/page.html")" = 200 ] || fail "GET / failed"
 grep -q "<canvas id=\"plan\"" "$WORK/page.html" || fail "the page has no plan view"
 ! grep -Eq "(src|href)=\"(https?:)?//" "$WORK/page.html" || fail "the page loads something from elsewhere"
-[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$PORT/nothing")" = 404 ] || fail "GET /nothing was not 404"
+[ "$(http_status /nothing)" = 404 ] || fail "GET /nothing was not 404"
 echo "ok:   the page is served at / (self-contained), 404 elsewhere"
 
 "$PY" - "$PORT" "$WORK" <<'PYCLIENT' || fail "WebSocket clients"
@@ -128,7 +142,7 @@ wait_for "any(int(n) > 0 for n in re.findall(r'(\\d+) dropped', out('run/logs/vi
 RSS1=$(rss_kb)
 echo "ok:   a client that never reads: frames dropped for it, flock-view RSS ${RSS0} kB -> ${RSS1} kB"
 [ "$RSS1" -lt $((RSS0 + 20000)) ] || fail "flock-view grew by more than 20 MB with a stalled client (${RSS0} -> ${RSS1} kB)"
-curl -sf "http://127.0.0.1:$PORT/" > /dev/null || fail "the page stopped being served beside the stalled client"
+[ "$(http_status /)" = 200 ] || fail "the page stopped being served beside the stalled client"
 kill "$STALL" 2>/dev/null || true
 check 'len(json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == 5' "the view shows the 5 vehicles"
 check 'sorted(v["mode"] for v in json.load(open(os.path.join(os.path.dirname(run), "frame.json")))["vehicles"]) == sorted(st(n)["mode"] for n in ["leader", "agent-2", "agent-3", "agent-4", "agent-5"])' \
