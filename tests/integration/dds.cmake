@@ -17,6 +17,7 @@ set(FLOCK_DDS_IT_TESTS
   arming_and_bad_mode:60
   swarm_killed:90
   swarm_interrupted:90
+  unseen_airframe:180
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})

@@ -228,7 +228,8 @@ int status(Ctx& c, double wait_s) {
   return 0;
 }
 
-int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint32_t id, int count, double rate_hz) {
+int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint32_t id, int count, double rate_hz,
+           const std::vector<double>& at_m) {
   if (int rc = connect(c)) return rc;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto bad_vec = [&](double x) {
@@ -242,6 +243,9 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   const std::uint32_t sample_id = kind == "bad-id" ? 9999u : id;
   auto wait_match = [&](fdds::DataWriter* w) { wait_for_readers(w, 0, 3.0); };
   int sent = 0;
+  if (kind == "airframe" && (topic != "pose" || at_m.size() != 3)) {
+    return c.log->error("inject --kind airframe goes with --topic pose and --at X,Y,Z (m, ENU)"), 2;
+  }
   if (topic == "pose") {
     auto w = c.participant->make_writer<msg::MocapPose>(kOfferedDeadline);
     if (!w) return c.log->error("{}", w.error().message), 1;
@@ -251,6 +255,13 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
       p.id(sample_id);
       p.stamp_ns(app::wall_now_ns());
       p.position_enu_m(bad_vec(value));
+      if (kind == "airframe") {  // a valid, tracked pose of an airframe hovering at --at
+        msg::Vector3 a;
+        a.x(at_m[0]);
+        a.y(at_m[1]);
+        a.z(at_m[2]);
+        p.position_enu_m(a);
+      }
       msg::Quaternion q;
       q.w(1.0);
       p.orientation(q);
@@ -366,8 +377,12 @@ int run_ctl(int argc, char** argv) {
   inject_cmd->add_option("--topic", inj_topic, "pose, state or velocity_command")->capture_default_str()
       ->check(CLI::IsMember({"pose", "state", "velocity_command"}));
   inject_cmd->add_option("--kind", inj_kind,
-                         "nan, range, bad-id, duplicate-id; velocity_command also: mode (unknown mode), emergency")
-      ->capture_default_str()->check(CLI::IsMember({"nan", "range", "bad-id", "duplicate-id", "mode", "emergency"}));
+                         "nan, range, bad-id, duplicate-id; velocity_command also: mode (unknown mode), emergency; "
+                         "pose also: airframe (valid poses at --at)")
+      ->capture_default_str()->check(CLI::IsMember({"nan", "range", "bad-id", "duplicate-id", "mode", "emergency", "airframe"}));
+  std::vector<double> inj_at_m;
+  inject_cmd->add_option("--at", inj_at_m, "With --kind airframe: X,Y,Z (m, ENU) of an airframe whose pose alone is published")
+      ->delimiter(',')->expected(3)->check(app::finite_in(-1000.0, 1000.0));
   inject_cmd->add_option("--id", inj_id, "Vehicle id the samples claim")->capture_default_str();
   inject_cmd->add_option("--count", inj_count)->capture_default_str();
   inject_cmd->add_option("--rate-hz", inj_rate)->capture_default_str();
@@ -394,7 +409,7 @@ int run_ctl(int argc, char** argv) {
     if (*mission_cmds[name]) return send_mission(c, kind, margs, core::Vec3::Zero(), 0.0);
   }
   if (*status_cmd) return status(c, status_wait_s);
-  if (*inject_cmd) return inject(c, inj_topic, inj_kind, inj_id, inj_count, inj_rate);
+  if (*inject_cmd) return inject(c, inj_topic, inj_kind, inj_id, inj_count, inj_rate, inj_at_m);
   if (*echo_cmd) {
     if (topic == "pose") {
       return echo<msg::MocapPose>(c, [](const msg::MocapPose& s) {
