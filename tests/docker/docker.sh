@@ -153,7 +153,8 @@ swarm)
   START4_ISO=$(now_iso)
   ok "agent 4 takes off and flocks again: $(tail -1 "$WORK/start4.out")"
   T_START4=$(monitor_t "$P")
-  wait_t "$P" "$(python3 -c "print(float('$T_START4') + 25)")"
+  # It landed where it was cut off and the flock flew on: catching up at v_max takes up to ~40 s.
+  wait_t "$P" "$(python3 -c "print(float('$T_START4') + 50)")"
   echo "  rejoin: $(last_progress "$P")"
 
   # 3. The leader's container is killed, then started again.
