@@ -3,7 +3,8 @@
 # supervisor with the shipped systemd unit's policy (Restart=always, its RestartSec): every
 # emulated Tello is hovering (its rc in force `rc 0 0 0 0`) within 2 s of the kill and drifts less
 # than 0.3 m from where it was at the kill until it has settled (or flies the agents' commands
-# again). A real Tello keeps flying its last rc until its own 15 s auto-land (the emulator does too).
+# again). A real Tello keeps flying its last rc until its own 15 s auto-land (the emulator does
+# too); the killed bridge's guardian process hovers it, and the restarted bridge does again.
 source "$(dirname "$0")/lib.sh" "$@"
 UNIT="$SRC/tello_bridge/systemd/flock-tello-bridge.service"
 [ -r "$UNIT" ] || fail "no systemd unit at $UNIT"
@@ -57,6 +58,7 @@ IDS="range(1, $VEHICLES + 1)"
 wait_for "all(sim.get('vehicle_%d_settled_after_mark' % i) == 1 for i in $IDS)" 10 "every drone hovered and settled"
 py "'MEASURED (bridge SIGKILL, restart after %.2f s): hover after ' % $RESTART_S + ', '.join('%.2f' % (sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T) for i in $IDS) + ' s; drift ' + ', '.join('%.3f' % sim['vehicle_%d_drift_after_mark_m' % i] for i in $IDS) + ' m'"
 check "all(sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T <= 2.0 for i in $IDS)" "every drone hovers (rc 0 0 0 0) within 2 s of the kill"
+check "'hover guardian: the Tello bridge died' in log('tello-bridge-1')" "the killed bridge's guardian said it hovered the drones"
 check "all(sim['vehicle_%d_drift_after_mark_m' % i] < 0.3 for i in $IDS)" "every drone drifts less than 0.3 m"
 wait "$SWARM" || fail "flock-swarm --attach exited $?"
 wait_rewritten sim

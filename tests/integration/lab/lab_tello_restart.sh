@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Killing flock-tello-bridge (SIGKILL: no goodbye `land`) and restarting it recovers without a stuck
-# motor (issue "Hardware bridges", Done when). While it is dead the drones keep their last rc; the
-# restarted bridge shakes hands again, does not replay the old TAKEOFF, keeps every drone alive
+# motor (issue "Hardware bridges", Done when). The killed bridge's guardian process hovers every
+# drone at once (a Tello keeps its last rc otherwise: a fresh-clone run once saw two drones close
+# to < 0.2 m flying it through the 1.5 s outage); the restarted bridge shakes hands again, does not replay the old TAKEOFF, keeps every drone alive
 # and flies the agents' commands again, so no drone auto-lands, lands, or keeps flying a stale rc.
 # The TAKEOFF's writer stays alive through the restart, so the old TAKEOFF is still in a live
 # writer's transient-local history when the restarted bridge's mission reader matches: a bridge
 # that read the mission topic with history would replay it (the emulated Tellos count it).
 source "$(dirname "$0")/lib.sh" "$@"
-start_lab
+MARK="$WORK/mark"
+start_lab --lab-mark-file "$MARK"
 takeoff 120
 # flock-swarm --attach sends START and records the whole run (kill and restart included).
 "$BIN/flock-swarm" --attach --vehicles "$VEHICLES" --duration 21 --out "$RUN" --no-plot "${COMMON[@]}" \
@@ -15,9 +17,10 @@ takeoff 120
 SWARM=$!
 wait_flying_commands 20
 wait_mission_t 8 30  # the kill meets the flock as its leader starts travelling (hold_s = 8 s)
+KILL_T=$(date +%s.%N)  # taken before the kill: the times measured from it are upper bounds
+touch "$MARK"
 kill -KILL "${PID[tello-bridge]}"
 wait "${PID[tello-bridge]}" 2>/dev/null || true
-KILL_T=$(date +%s.%N)
 sleep 1.5  # not a synchronisation: the outage under test, 1.5 s without a bridge (each drone keeps its last rc)
 TAKEOFFS_BEFORE=$(py "[sim['vehicle_%d_takeoffs_heard' % i] for i in range(1, $VEHICLES + 1)]")
 # shellcheck disable=SC2046
@@ -30,6 +33,9 @@ wait_rewritten
 
 IDS="range(1, $VEHICLES + 1)"
 name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
+check "'hover guardian: the Tello bridge died' in log('tello-bridge')" "the killed bridge's guardian said it hovered the drones"
+check "all(sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T <= 0.5 for i in $IDS)" \
+      "every drone hovered (rc 0 0 0 0) within 0.5 s of the kill, a second before the restart"
 check "all(sim['vehicle_%d_flight' % i] == 'flying' for i in $IDS)" "every vehicle still flies"
 check "all(sim['vehicle_%d_auto_landings' % i] == 0 for i in $IDS)" "no Tello auto-landed (15 s without a command)"
 # Stuck motor: a drone still on a stale rc would have heard nothing since the kill. The restarted
@@ -47,5 +53,5 @@ check "all(st($(name))['mode'] == 'FLOCKING' for i in $IDS)" "every agent flocks
 check "all(sim['vehicle_%d_max_speed_mps' % i] <= 0.35 * 1.2 for i in $IDS)" "no vehicle ever flew faster than v_max (+20 %)"
 check "all(sim['vehicle_%d_z_m' % i] > 0.5 for i in $IDS)" "every vehicle at flight altitude"
 check "s['unsafe_steps'] == 0 and s['d_min_m'] >= 0.2" "no unsafe step and d_min >= 0.2 m through the kill and the restart"
-py "'MEASURED (tello-bridge restart): order %.3f, d_min %.3f m, unsafe %d' % (s['order_mean'], s['d_min_m'], s['unsafe_steps'])"
+py "'MEASURED (tello-bridge restart): hover after ' + ', '.join('%.2f' % (sim['vehicle_%d_hover_after_mark_t_s' % i] - $KILL_T) for i in $IDS) + ' s; order %.3f, d_min %.3f m, unsafe %d' % (s['order_mean'], s['d_min_m'], s['unsafe_steps'])"
 echo "bridge killed at $KILL_T, restarted at $RESTART_T"

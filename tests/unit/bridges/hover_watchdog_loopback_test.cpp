@@ -1,7 +1,8 @@
 // HoverWatchdog on loopback: a loop that keeps feeding it sends nothing; a loop that stops
 // (issue 9 item 7: "a watchdog thread that hovers every drone if the main loop stalls") gets
 // `rc 0 0 0 0` to every drone within the stall time, again while the stall lasts, and no more
-// once it is fed again.
+// once it is fed again. Its guardian process hovers every drone when the bridge is killed
+// (SIGKILL: no destructor, no thread left), and stays silent when the bridge shuts down.
 
 #include "flock/tello/hover_watchdog.hpp"
 
@@ -10,6 +11,10 @@
 #include <array>
 #include <chrono>
 #include <thread>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace flock::tello {
 namespace {
@@ -73,6 +78,60 @@ TEST(HoverWatchdog, AStalledLoopHoversEveryDroneThenAgainUntilFed) {
   }
   EXPECT_EQ(a.next(0), "");
   EXPECT_EQ(sut->stalls(), 1U);
+}
+
+// A stand-in for flock-tello-bridge in a child process: arms a watchdog (and so its guardian) for
+// the given drones, then either dies by SIGKILL or shuts down through the destructor.
+pid_t fork_bridge(std::vector<udp::Endpoint> drones, bool killed) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  {
+    auto wd = HoverWatchdog::create({std::move(drones), "127.0.0.1", 5.0, 5.0});
+    if (!wd) ::_exit(3);
+    if (killed) ::kill(::getpid(), SIGKILL);
+  }
+  ::_exit(0);
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  return status;
+}
+
+TEST(HoverWatchdog, AKilledBridgeLeavesEveryDroneHovering) {
+  Drone a;
+  Drone b;
+  const pid_t bridge = fork_bridge({a.socket.local_endpoint(), b.socket.local_endpoint()}, true);
+  const int status = wait_exit(bridge);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the stand-in bridge did not die by SIGKILL";
+  const auto t0 = Clock::now();
+  EXPECT_EQ(a.next(1000), "rc 0 0 0 0");
+  EXPECT_EQ(b.next(1000), "rc 0 0 0 0");
+  // The stall thread (5 s) cannot have sent it: the guardian did, at once.
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
+}
+
+TEST(HoverWatchdog, ABridgeThatShutsDownReleasesItsGuardianSilently) {
+  Drone a;
+  const pid_t bridge = fork_bridge({a.socket.local_endpoint()}, false);
+  const int status = wait_exit(bridge);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  EXPECT_EQ(a.next(500), "");
+}
+
+TEST(HoverWatchdog, TheGuardianOutlivesATermSignalAndIsReapedByTheDestructor) {
+  Drone a;
+  auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 5.0, 5.0}).value();
+  const pid_t guardian = sut->guardian_pid();
+  ASSERT_GT(guardian, 0);
+  ASSERT_EQ(::kill(guardian, SIGTERM), 0);  // a Ctrl-C / SIGTERM to the process group reaches it too
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(::kill(guardian, 0), 0) << "the guardian died of SIGTERM";
+  EXPECT_EQ(::waitpid(guardian, nullptr, WNOHANG), 0);
+  sut.reset();
+  EXPECT_EQ(::kill(guardian, 0), -1) << "the guardian outlived the watchdog";
+  EXPECT_EQ(a.next(300), "");
 }
 
 TEST(HoverWatchdog, NonPositiveTimesAreRefusedByName) {

@@ -4,6 +4,16 @@
 // `rc 0 0 0 0` to every drone from its own UDP socket (rc gets no reply, so the main loop's
 // replies are not disturbed), and again every resend_s while the stall lasts (the Tello's 15 s
 // auto-land then lands it). It never sends anything while the loop is fed. Not before start().
+//
+// The thread dies with the process. So create() also forks a guardian process (unless
+// guardian = false): it blocks on a socket pair to the bridge and, when the bridge dies without
+// its destructor running (SIGKILL, a crash, the OOM killer), sends `rc 0 0 0 0` to every drone
+// from the watchdog's socket, says so on stderr and exits. A killed bridge therefore leaves its
+// drones hovering instead of flying their last rc until the Tello's 15 s auto-land. The guardian
+// only reads, sends and exits (no allocation, no locks: the bridge may have threads when it
+// forks), ignores SIGINT/SIGTERM/SIGHUP/SIGQUIT/SIGABRT (a Ctrl-C or systemd's stop reaches the
+// whole process group; the bridge shuts down and releases the guardian) and holds no other
+// descriptor of the bridge's. The destructor releases it silently and reaps it.
 
 #include "flock/udp/udp_socket.hpp"
 
@@ -25,6 +35,7 @@ struct HoverWatchdogConfig {
   std::string local_ip = "0.0.0.0";
   double stall_after_s = 0.3;  ///< no feed() this long: hover every drone
   double resend_s = 0.5;       ///< while stalled, hover again this often
+  bool guardian = true;        ///< fork the guardian process (see above)
 };
 
 class HoverWatchdog {
@@ -32,7 +43,7 @@ class HoverWatchdog {
   [[nodiscard]] static std::expected<std::unique_ptr<HoverWatchdog>, std::string> create(HoverWatchdogConfig config);
   HoverWatchdog(const HoverWatchdog&) = delete;
   HoverWatchdog& operator=(const HoverWatchdog&) = delete;
-  /// Stops and joins the thread.
+  /// Stops and joins the thread; releases the guardian (it sends nothing) and reaps it.
   ~HoverWatchdog();
 
   /// Starts the thread; the stall clock starts now.
@@ -43,9 +54,12 @@ class HoverWatchdog {
   [[nodiscard]] std::uint64_t stalls() const { return stalls_.load(); }
   /// `rc 0 0 0 0` datagrams sent (one per drone per hover).
   [[nodiscard]] std::uint64_t hovers_sent() const { return hovers_sent_.load(); }
+  /// The guardian's process id (0: none).
+  [[nodiscard]] int guardian_pid() const { return guardian_pid_; }
 
  private:
   HoverWatchdog(HoverWatchdogConfig config, udp::UdpSocket socket);
+  [[nodiscard]] std::expected<void, std::string> fork_guardian();
   void run();
   using Clock = std::chrono::steady_clock;
 
@@ -58,6 +72,8 @@ class HoverWatchdog {
   std::condition_variable cv_;
   bool quit_ = false;
   std::thread thread_;
+  int guardian_pid_ = 0;
+  int guardian_fd_ = -1;  ///< the bridge's end of the socket pair
 };
 
 }  // namespace flock::tello
