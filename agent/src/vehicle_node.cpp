@@ -141,6 +141,8 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     if (warn_limit_.allow("tracking")) log_->warn("pose sample with tracking_valid = false ignored");
     return;
   }
+  std::optional<Outgoing> out;
+  bool stepped = false;
   {
     std::lock_guard lock(mutex_);
     const core::Vec3 pos = dds::to_vec(p.position_enu_m());
@@ -152,12 +154,34 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
       velocity_est_mps_ = velocity_filter_.velocity_mps();
     }
     pose_ = p;
-    pose_rx_s_ = mono_now_s();
+    const double rx_s = mono_now_s();
+    if (pose_rx_s_ > 0.0) pose_interval_s_ += 0.1 * (std::min(rx_s - pose_rx_s_, 2.0 * dt_s_) - pose_interval_s_);
+    pose_rx_s_ = rx_s;
     pose_rx_wall_s_ = wall_s();
     rx_delay_us_.add((pose_rx_wall_s_ - stamp_s) * 1e6);
     ++pose_seq_;
+    // A pose due for a step is stepped here, in the receiving thread: no wake-up of the loop
+    // between the pose and its command. An early one is left to the loop (see due_locked).
+    if (running_ && pose_rx_s_ - last_step_s_ >= 0.8 * dt_s_) {
+      out = cycle_locked(pose_rx_s_, true);
+      stepped = true;
+    }
   }
-  if (auto* w = wake_.load()) w->notify();
+  if (stepped) {
+    publish(std::move(out));
+  } else if (auto* w = wake_.load()) {
+    w->notify();
+  }
+}
+
+std::optional<VehicleNode::Outgoing> VehicleNode::cycle_locked(double now_s, bool pose_triggered) {
+  if (pose_triggered) wake_delay_us_.add((mono_now_s() - pose_rx_s_) * 1e6);
+  const double t0 = mono_now_s();
+  auto out = step_locked(now_s, pose_triggered);
+  step_us_.add((mono_now_s() - t0) * 1e6);
+  stepped_pose_seq_ = pose_seq_;
+  last_step_s_ = now_s;
+  return out;
 }
 
 void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
@@ -456,7 +480,13 @@ void VehicleNode::publish(std::optional<Outgoing> out) {
     std::lock_guard lock(mutex_);
     commanding = commanding_locked(mono_now_s());
   }
-  if (commanding) command_writer_.write(out->command);
+  if (commanding) {
+    const double t0 = mono_now_s();
+    command_writer_.write(out->command);
+    const double took_us = (mono_now_s() - t0) * 1e6;
+    std::lock_guard lock(mutex_);
+    command_write_us_.add(took_us);
+  }
   state_writer_.write(out->state);
 }
 
@@ -511,9 +541,10 @@ void VehicleNode::write_status() {
   status_.set("others_alive", alive);
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
-  status_.set("pose_rx_delay_us_median", rx_delay_us_.median());
-  status_.set("wake_delay_us_median", wake_delay_us_.median());
-  status_.set("step_us_median", step_us_.median());
+  app::set_percentiles(status_, "pose_rx_delay_us", rx_delay_us_);
+  app::set_percentiles(status_, "wake_delay_us", wake_delay_us_);
+  app::set_percentiles(status_, "step_us", step_us_);
+  app::set_percentiles(status_, "command_write_us", command_write_us_);
   status_.write();
 }
 
@@ -529,37 +560,47 @@ int VehicleNode::run(app::StopSignal& stop) {
     if (auto t = machine_.on_mission(failsafe::Mission::kStart, now0, freshness(now0))) log_transition(*t, now0);
   }
   log_->info("running: {} every {:.0f} ms", role_ == core::Role::kLeader ? "path" : "controller", dt_s_ * 1e3);
-  double last_step = now0;
   double next_status = now0;
-  auto new_pose = [this] {
+  {
     std::lock_guard lock(mutex_);
-    return pose_seq_ != stepped_pose_seq_;
+    last_step_s_ = now0;
+  }
+  // The loop steps what the pose callback did not. An early pose: 0.8 periods after the last step
+  // when poses come about once a period (so a late step cannot lock the cycle into stepping every
+  // pose late), a full period after it when several come per period (120 Hz mocap: the callback
+  // steps the first fresh pose after 0.8 periods; the loop only if none comes). No pose at all
+  // (lost): 1.5 periods after the last step, so the failsafes run on time.
+  auto due_locked = [this] {
+    if (pose_seq_ == stepped_pose_seq_) return last_step_s_ + 1.5 * dt_s_;
+    return last_step_s_ + (pose_interval_s_ < 0.5 * dt_s_ ? 1.0 : 0.8) * dt_s_;
   };
   while (!stop.stopped()) {
-    const double timer_s = last_step + 1.5 * dt_s_;
-    if (stop.wait_for(std::chrono::duration<double>(std::max(0.0, timer_s - mono_now_s())), new_pose)) break;
-    double now = mono_now_s();
-    const bool triggered = new_pose();
-    if (triggered && now - last_step < 0.8 * dt_s_) {
-      if (stop.wait_for(std::chrono::duration<double>(last_step + 0.8 * dt_s_ - now))) break;
-      now = mono_now_s();
-    }
-    if (triggered || now >= timer_s) {
-      std::optional<Outgoing> out;
-      {
-        std::lock_guard lock(mutex_);
-        if (triggered) wake_delay_us_.add((now - pose_rx_s_) * 1e6);
-        out = step_locked(now, triggered);
-        step_us_.add((mono_now_s() - now) * 1e6);
-        stepped_pose_seq_ = pose_seq_;
+    std::optional<Outgoing> out;
+    bool stepped = false;
+    double due_s = 0.0;
+    std::uint64_t seen_seq = 0;
+    const double now = mono_now_s();
+    {
+      std::lock_guard lock(mutex_);
+      if (now >= due_locked()) {
+        out = cycle_locked(now, pose_seq_ != stepped_pose_seq_);
+        stepped = true;
       }
-      publish(std::move(out));
-      last_step = now;
+      due_s = due_locked();
+      seen_seq = pose_seq_;
     }
+    if (stepped) publish(std::move(out));
     if (now >= next_status) {
       write_status();
       next_status = now + 1.0;
     }
+    // Woken early by a pose the callback left to the loop: the due time is recomputed.
+    const auto another_pose = [this, seen_seq] {
+      std::lock_guard lock(mutex_);
+      return pose_seq_ != seen_seq;
+    };
+    const double wake_s = std::min(due_s, next_status);
+    if (stop.wait_for(std::chrono::duration<double>(std::max(0.0, wake_s - mono_now_s())), another_pose)) break;
   }
   write_status();
   wake_ = nullptr;

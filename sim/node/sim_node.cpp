@@ -29,7 +29,8 @@ SimNode::SimNode(const config::Preset& preset, SimOptions options)
       options_(std::move(options)),
       log_(app::make_logger("sim")),
       rejects_(log_),
-      status_(options_.status_file) {}
+      status_(options_.status_file),
+      pose_to_command_us_(app::periodic_latency_histogram(preset.mrf.period_s)) {}
 
 SimNode::~SimNode() { participant_.reset(); }
 
@@ -108,7 +109,10 @@ void SimNode::on_command(const msg::VelocityCommand& c) {
     }
     return;
   }
+  const std::int64_t rx_ns = wall_now_ns();
   std::lock_guard lock(mutex_);
+  command_transport_us_.add(static_cast<double>(rx_ns - c.stamp_ns()) * 1e-3);
+  if (c.pose_stamp_ns() > 0) pose_to_command_us_.add(static_cast<double>(rx_ns - c.pose_stamp_ns()) * 1e-3);
   if (c.id() > vehicles_.size()) {
     rejects_.reject("velocity_command", c.id(),
                     {dds::RejectReason::kBadId, "no such vehicle in this sim"});
@@ -236,6 +240,8 @@ void SimNode::write_status() {
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("estops", static_cast<double>(estops_));
   status_.set("estop_latency_ms_max", estop_latency_ms_max_);
+  app::set_percentiles(status_, "command_transport_us", command_transport_us_);
+  app::set_percentiles(status_, "pose_to_command_us", pose_to_command_us_);
   int landed = 0;
   for (const auto& v : vehicles_) {
     landed += v.landed ? 1 : 0;

@@ -10,6 +10,7 @@
 // the experiment scenario (preset box, minimum spacing, --seed). Fault hook for tests:
 // --drop-pose ID@T stops publishing the pose of ID T seconds after the START mission.
 
+#include "flock/common/app/latency_histogram.hpp"
 #include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
@@ -89,6 +90,11 @@ class SimNode {
   double estop_latency_ms_max_ = -1.0;
   int estops_ = 0;
   std::uint64_t deadline_misses_ = 0;
+  /// The control cycle's last hops, over the whole run: a command's stamp (written) to its arrival
+  /// here, and the stamp of the pose it was computed from to its arrival (end to end, with late
+  /// and too-late counts at the control period).
+  app::LatencyHistogram command_transport_us_;
+  app::LatencyHistogram pose_to_command_us_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Writer<msg::MocapPose> pose_writer_;
   dds::Writer<msg::VehicleStatus> status_writer_;

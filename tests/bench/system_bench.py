@@ -5,12 +5,18 @@ For each swarm size it runs `flock-swarm` (sim, leader and N-1 agent processes o
 and, in the same run and on the same domain (another partition), `flock-dds-ping` for the raw
 Fast DDS round trip on the same types and profile. It samples CPU (utime+stime over the steady
 window) and RSS (VmRSS) of every agent process from /proc, and takes the pose->command latency
-p50/p99 and the deadline misses from the run's summary.json. Results go to one JSON file.
+p50/p99 and the deadline misses from the run's summary.json. One control cycle hop by hop comes
+from the status files: per agent, pose stamp -> pose received -> step started -> step done ->
+command written (each agent's whole-run p50/p99/p99.9; reported as the median of the agents' p50
+and the worst agent's p99 and p99.9), and at the sim, command stamp -> command received and pose
+stamp -> command received (end to end, over every command of the run, with iRobot
+ros2-performance's late (> min(0.2 period, 5 ms)) and too-late (> period) counts). Results go to
+one JSON file.
 
-Targets (issue): latency p99 <= 2 ms at 7 agents, no deadline misses at 20 agents at dt = 0.05 s,
-RSS <= 40 MB per agent.
+Targets (issue 14): end-to-end p99 <= 2 ms and <= 3x the raw round trip at 7 vehicles, no
+too-late sample at 20, no deadline miss at 50, agent CPU <= 1 % of a core at 7, RSS <= 40 MB.
 
-usage: system_bench.py BIN_DIR [--sizes 7 20 50] [--duration 30] [--out FILE]
+usage: system_bench.py BIN_DIR [--sizes 7 20 50 100] [--duration 30] [--out FILE]
 """
 import argparse, json, os, re, subprocess, sys, tempfile, time
 
@@ -105,6 +111,28 @@ def run_size(bin_dir, n, duration, domain, tmp):
     except (IndexError, json.JSONDecodeError):
         raw = {}
     mean = lambda xs: sum(xs) / len(xs) if xs else None
+    status_dir = os.path.join(out_dir, "status")
+    statuses = {}
+    for name in os.listdir(status_dir):
+        try:
+            statuses[name[:-5]] = json.load(open(os.path.join(status_dir, name)))
+        except (OSError, json.JSONDecodeError):
+            pass
+    agent_status = [s for k, s in statuses.items() if k.startswith("agent-")]
+    sim = statuses.get("sim", {})
+
+    def median(xs):
+        xs = sorted(x for x in xs if x is not None)
+        return xs[len(xs) // 2] if xs else None
+
+    hops = {}
+    for hop in ("pose_rx_delay_us", "wake_delay_us", "step_us", "command_write_us"):
+        hops[hop] = {"p50": median([s.get(hop + "_p50") for s in agent_status]),
+                     "p99": max([s[hop + "_p99"] for s in agent_status if s.get(hop + "_p99") is not None], default=None),
+                     "p999": max([s[hop + "_p999"] for s in agent_status if s.get(hop + "_p999") is not None], default=None)}
+    for hop in ("command_transport_us", "pose_to_command_us"):
+        hops[hop] = {q: sim.get(f"{hop}_{q}") for q in ("p50", "p99", "p999", "samples", "late", "too_late")
+                     if sim.get(f"{hop}_{q}") is not None}
     return {
         "vehicles": n,
         "agent_processes": n - 1,
@@ -116,6 +144,10 @@ def run_size(bin_dir, n, duration, domain, tmp):
         "raw_dds_rtt_us_p50": raw.get("rtt_us_p50"),
         "raw_dds_rtt_us_p99": raw.get("rtt_us_p99"),
         "raw_dds_one_way_us_p50": raw.get("one_way_us_p50"),
+        "hops": hops,
+        "end_to_end_us_p99_over_raw_rtt_p99": (hops["pose_to_command_us"].get("p99") / raw["rtt_us_p99"])
+        if hops["pose_to_command_us"].get("p99") and raw.get("rtt_us_p99") else None,
+        "discovery_s": summary.get("discovery_s"),
         "deadline_misses": summary.get("deadline_misses"),
         "samples_rejected": summary.get("samples_rejected"),
         "order_mean": summary.get("order_mean"),
@@ -133,7 +165,7 @@ def run_size(bin_dir, n, duration, domain, tmp):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bin_dir")
-    ap.add_argument("--sizes", type=int, nargs="+", default=[7, 20, 50])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[7, 20, 50, 100])
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--domain", type=int, default=140)
     ap.add_argument("--out", default="system_bench.json")
@@ -146,7 +178,9 @@ def main():
             print(json.dumps(r), flush=True)
             results.append(r)
     doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
-           "targets": {"latency_us_p99_at_7": 2000, "deadline_misses_at_20": 0, "rss_mb_per_agent": 40},
+           "targets": {"end_to_end_us_p99_at_7": 2000, "end_to_end_p99_over_raw_rtt_p99_at_7": 3.0,
+                       "too_late_at_20": 0, "deadline_misses_at_50": 0, "agent_cpu_pct_at_7": 1.0,
+                       "rss_mb_per_agent": 40},
            "runs": results}
     with open(a.out, "w") as f:
         json.dump(doc, f, indent=2)

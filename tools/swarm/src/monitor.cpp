@@ -11,15 +11,6 @@
 
 namespace flock::swarm {
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();  // not measured: null in JSON
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
     : preset_(preset),
       recorder_(std::move(info)),
@@ -75,7 +66,7 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
     if (c.pose_stamp_ns() <= 0 || c.stamp_ns() < c.pose_stamp_ns()) return;
     const double us = static_cast<double>(c.stamp_ns() - c.pose_stamp_ns()) * 1e-3;
     std::lock_guard lock(raw->mutex_);
-    if (raw->latency_us_.size() < 2'000'000) raw->latency_us_.push_back(us);
+    raw->latency_us_.add(us);
   };
   cmd_cb.on_rejected = [raw](std::uint32_t id, const dds::Rejection& r) {
     raw->rejects_->reject("velocity_command", id, r);
@@ -190,9 +181,10 @@ std::map<std::string, double> Monitor::extras() const {
   }
   return {{"deadline_misses", misses},
           {"samples_rejected", rejected},
-          {"latency_us_p50", percentile(latency_us_, 0.50)},
-          {"latency_us_p99", percentile(latency_us_, 0.99)},
-          {"latency_samples", static_cast<double>(latency_us_.size())}};
+          {"latency_us_p50", latency_us_.percentile(0.50)},
+          {"latency_us_p99", latency_us_.percentile(0.99)},
+          {"latency_us_p999", latency_us_.percentile(0.999)},
+          {"latency_samples", static_cast<double>(latency_us_.count())}};
 }
 
 }  // namespace flock::swarm

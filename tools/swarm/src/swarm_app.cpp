@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace flock::swarm {
@@ -285,8 +286,9 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
     }
     stop.wait_for(std::chrono::milliseconds(100));
   }
-  log->info("{} vehicles up after {:.1f} s: START", (*monitor)->vehicles_alive(app::mono_now_s()),
-            app::mono_now_s() - wait0);
+  const double discovery_s = app::mono_now_s() - wait0;
+  const int vehicles_up = (*monitor)->vehicles_alive(app::mono_now_s());
+  log->info("{} vehicles up after {:.1f} s: START", vehicles_up, discovery_s);
   (*monitor)->send_mission(failsafe::Mission::kStart);
   const double start_s = app::mono_now_s();
   const double start_wall_s = static_cast<double>(app::wall_now_ns()) * 1e-9;
@@ -331,7 +333,9 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   if (interrupted) log->warn("interrupted: writing what was recorded and stopping every process");
   for (auto& f : faults) f.done = f.done || f.action == "drop-pose";
 
-  const auto extras = (*monitor)->extras();
+  auto extras = (*monitor)->extras();
+  // Start-up: the last process spawned to every vehicle's state heard by the monitor.
+  extras["discovery_s"] = vehicles_up == o.vehicles ? discovery_s : std::numeric_limits<double>::quiet_NaN();
   sup.reap();
   sup.stop_all();
   auto sup_written = write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);

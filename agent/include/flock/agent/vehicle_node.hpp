@@ -25,7 +25,7 @@
 #include <flock/common/flight_setup.hpp>
 #include <flock/core/guidance.hpp>
 #include "flock/common/app/logging.hpp"
-#include "flock/common/app/recent_samples.hpp"
+#include "flock/common/app/latency_histogram.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/failsafe/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
@@ -103,6 +103,8 @@ class VehicleNode {
     msg::UavState state;
   };
   std::optional<Outgoing> step_locked(double now_s, bool pose_triggered);
+  /// step_locked plus the cycle's bookkeeping (hop times, the last step's time and pose).
+  std::optional<Outgoing> cycle_locked(double now_s, bool pose_triggered);
   Outgoing outgoing_locked(const core::Vec3& velocity_cmd, const core::Vec3& input,
                            const std::vector<int>& neighbours, bool pose_triggered);
   void publish(std::optional<Outgoing> out);
@@ -133,6 +135,8 @@ class VehicleNode {
   double pose_rx_s_ = 0.0;
   std::uint64_t pose_seq_ = 0;
   std::uint64_t stepped_pose_seq_ = 0;
+  double last_step_s_ = 0.0;  ///< monotonic time of the latest step (pose callback or loop)
+  double pose_interval_s_ = 1.0;  ///< own poses' mean inter-arrival time (moving average)
   core::Vec3 velocity_est_mps_ = core::Vec3::Zero();
   /// Velocity from poses that carry none (velocity_valid false); the mocap bridge fills it itself.
   core::VelocityEstimator velocity_filter_{core::VelocityEstimatorParams{}};
@@ -152,8 +156,9 @@ class VehicleNode {
   /// misses of other ids' instances are not this vehicle's.
   std::optional<eprosima::fastrtps::rtps::InstanceHandle_t> own_pose_instance_;
   std::uint64_t steps_ = 0;
-  /// Pose transport, wake-up and step times of the latest 1024 steps, for the status file's medians.
-  app::RecentSamples rx_delay_us_, wake_delay_us_, step_us_;
+  /// One control cycle hop by hop, over the whole run (status: `<hop>_us_p50/_p99/_p999`): pose
+  /// stamp to its arrival here, arrival to the step's start, the step, the command's write.
+  app::LatencyHistogram rx_delay_us_, wake_delay_us_, step_us_, command_write_us_;
   double estop_latency_ms_ = -1.0;
   /// Another writer of our own id's state: before run(), create() refuses to start; during run(),
   /// this node stops writing velocity commands (two commanders of one vehicle: neither is trusted).

@@ -10,6 +10,7 @@
 // current and above core::kLandedAltitude_m is recorded from its pose, with mode LOST, so that
 // d_min and the unsafe count cover every vehicle still flying.
 
+#include "flock/common/app/latency_histogram.hpp"
 #include "flock/common/app/logging.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/dds/validation.hpp"
@@ -72,7 +73,7 @@ class Monitor {
     double rx_s = 0.0;
   };
   std::map<std::uint32_t, Posed> posed_;  ///< latest valid pose of every id
-  std::vector<double> latency_us_;
+  app::LatencyHistogram latency_us_;  ///< pose stamp to command stamp (the agent's part of a cycle)
   std::uint64_t own_deadline_misses_ = 0;
   dds::ValidationLimits limits_;
   std::unique_ptr<dds::RejectLog> rejects_;
@@ -81,7 +82,5 @@ class Monitor {
   dds::Writer<msg::MissionCommand> mission_writer_;
   dds::Writer<msg::SwarmMetrics> metrics_writer_;
 };
-
-double percentile(std::vector<double> values, double q);
 
 }  // namespace flock::swarm
