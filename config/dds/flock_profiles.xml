@@ -91,6 +91,27 @@
         </builtin>
       </rtps>
     </participant>
+    <!-- One machine, many processes: shared memory for data, a Discovery Server on 127.0.0.1:11811 for discovery (`fastdds discovery -i 0 -l 127.0.0.1 -p 11811`). Simple discovery announces every participant to the 120 well-known ports of the loopback profile every 0.5 s and has every participant match every other's endpoints; a server sends each client only the endpoints it must match. Used by tests/bench/system_bench.py above 30 vehicles. -->
+    <participant profile_name="loopback_discovery_client">
+      <rtps>
+        <userTransports><transport_id>shm</transport_id><transport_id>udp_loopback</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+          <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>127.0.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
     <!-- Discovery Server client: start `fastdds discovery -i 0 -l ADDRESS -p 11811` on one host and put ADDRESS below (use a copy of this file, passed with the dds-profiles-file flag). -->
     <participant profile_name="discovery_client">
       <rtps>

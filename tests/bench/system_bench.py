@@ -16,7 +16,13 @@ one JSON file.
 Targets (issue 14): end-to-end p99 <= 2 ms and <= 3x the raw round trip at 7 vehicles, no
 too-late sample at 20, no deadline miss at 50, agent CPU <= 1 % of a core at 7, RSS <= 40 MB.
 
-usage: system_bench.py BIN_DIR [--sizes 7 20 50 100] [--duration 30] [--out FILE]
+Discovery: the loopback profile's simple discovery has every participant announce itself to the
+120 well-known ports of the domain every 0.5 s and match every other participant's endpoints
+(O(N^2) discovery traffic); above --server-above N vehicles (default 30) every process is instead a
+client of one Fast DDS Discovery Server on 127.0.0.1:11811 (fast-discovery-server, fastdds-tools;
+the loopback_discovery_client profile), which sends each client only what it must match.
+
+usage: system_bench.py BIN_DIR [--sizes 7 20 50 100] [--duration 30] [--server-above 30] [--out FILE]
 """
 import argparse, json, os, re, subprocess, sys, tempfile, time
 
@@ -65,10 +71,16 @@ def bench_preset(n, tmp):
     return path
 
 
-def run_size(bin_dir, n, duration, domain, tmp):
+def run_size(bin_dir, n, duration, domain, tmp, server):
     out_dir = os.path.join(tmp, f"swarm-{n}")
     preset = bench_preset(n, tmp)
     common = ["--domain", str(domain), "--log-level", "warn"]
+    ds = None
+    if server:
+        ds = subprocess.Popen(["fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11811"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1.0)  # not a synchronisation: clients retry the server until it answers
+        common += ["--dds-profile", "loopback_discovery_client"]
     swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
                               "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "60",
                               "--swarm", "bench"] + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -99,6 +111,9 @@ def run_size(bin_dir, n, duration, domain, tmp):
     lines.append(rest)
     pong.terminate()
     pong.wait(timeout=10)
+    if ds:
+        ds.terminate()
+        ds.wait(timeout=10)
     agents = []
     for p, a in after.items():
         b = before.get(p)
@@ -136,6 +151,7 @@ def run_size(bin_dir, n, duration, domain, tmp):
     return {
         "vehicles": n,
         "agent_processes": n - 1,
+        "discovery": "discovery server" if server else "simple (loopback profile)",
         "dt_s": summary.get("dt_s"),
         "duration_s": duration,
         "latency_us_p50": summary.get("latency_us_p50"),
@@ -168,13 +184,15 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[7, 20, 50, 100])
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--domain", type=int, default=140)
+    ap.add_argument("--server-above", type=int, default=30,
+                    help="use a Discovery Server for swarms larger than this")
     ap.add_argument("--out", default="system_bench.json")
     a = ap.parse_args()
     results = []
     with tempfile.TemporaryDirectory(prefix="flock-bench-") as tmp:
         for n in a.sizes:
             print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
-            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp)
+            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above)
             print(json.dumps(r), flush=True)
             results.append(r)
     doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
