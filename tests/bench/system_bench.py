@@ -71,7 +71,7 @@ def bench_preset(n, tmp):
     return path
 
 
-def run_size(bin_dir, n, duration, domain, tmp, server):
+def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False):
     out_dir = os.path.join(tmp, f"swarm-{n}")
     preset = bench_preset(n, tmp)
     common = ["--domain", str(domain), "--log-level", "warn"]
@@ -81,9 +81,15 @@ def run_size(bin_dir, n, duration, domain, tmp, server):
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         time.sleep(1.0)  # not a synchronisation: clients retry the server until it answers
         common += ["--dds-profile", "loopback_discovery_client"]
+    # --secure: DDS-Security with a throwaway keystore (flock-swarm --secure), UDP only so that
+    # shared memory carries nothing past the security plugins (docs/security.md); the raw round
+    # trip is then measured on the same UDP-only profile, without security.
+    swarm_extra = ["--secure"] if secure else []
+    if secure or udp_only:
+        common += ["--dds-profile", "udp_only"]
     swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
                               "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "60",
-                              "--swarm", "bench"] + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                              "--swarm", "bench"] + swarm_extra + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     pong = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--pong", "--swarm", "bench-ping"] + common,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     lines = []
@@ -152,6 +158,8 @@ def run_size(bin_dir, n, duration, domain, tmp, server):
         "vehicles": n,
         "agent_processes": n - 1,
         "discovery": "discovery server" if server else "simple (loopback profile)",
+        "secure": secure,
+        "transport": "UDP only" if secure or udp_only else "shared memory",
         "dt_s": summary.get("dt_s"),
         "duration_s": duration,
         "latency_us_p50": summary.get("latency_us_p50"),
@@ -184,6 +192,8 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[7, 20, 50, 100])
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--domain", type=int, default=140)
+    ap.add_argument("--secure", action="store_true", help="DDS-Security (flock-swarm --secure, udp_only profile)")
+    ap.add_argument("--udp-only", action="store_true", help="the udp_only profile (the plain baseline of --secure)")
     ap.add_argument("--server-above", type=int, default=30,
                     help="use a Discovery Server for swarms larger than this")
     ap.add_argument("--out", default="system_bench.json")
@@ -192,7 +202,8 @@ def main():
     with tempfile.TemporaryDirectory(prefix="flock-bench-") as tmp:
         for n in a.sizes:
             print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
-            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above)
+            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above and not (a.secure or a.udp_only),
+                         a.secure, a.udp_only)
             print(json.dumps(r), flush=True)
             results.append(r)
     doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
