@@ -263,6 +263,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
 
   // Wait for every vehicle, then START. A process that dies meanwhile fails the run at once.
   const double wait0 = app::mono_now_s();
+  bool start_timed_out = false;
   while (!stop.stopped() && (*monitor)->vehicles_alive(app::mono_now_s()) < o.vehicles) {
     if (sup.reap() > 0) {
       for (const auto& [name, rec] : sup.children()) {
@@ -282,6 +283,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
         return 1;
       }
       log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", alive, o.vehicles, o.start_timeout_s);
+      start_timed_out = true;
       break;
     }
     stop.wait_for(std::chrono::milliseconds(100));
@@ -335,7 +337,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
 
   auto extras = (*monitor)->extras();
   // Start-up: the last process spawned to every vehicle's state heard by the monitor.
-  extras["discovery_s"] = vehicles_up == o.vehicles ? discovery_s : std::numeric_limits<double>::quiet_NaN();
+  extras["discovery_s"] = start_timed_out ? std::numeric_limits<double>::quiet_NaN() : discovery_s;
   sup.reap();
   sup.stop_all();
   auto sup_written = write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);
