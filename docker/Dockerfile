@@ -20,7 +20,9 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
+# Portable (no -march=native): the image runs on any x86-64 CPU, and the MRF step is also compiled
+# for x86-64-v3 and x86-64-v4 and chosen at run time (docs/performance.md, "Portable builds").
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DFLOCK_NATIVE=OFF \
       -DFLOCK_BUILD_TESTS=OFF -DFLOCK_BUILD_BENCH=OFF -DFLOCK_WITH_DDS=ON \
  && cmake --build /build -j"$(nproc)" \
  && cmake --install /build --prefix /opt/flock --strip \

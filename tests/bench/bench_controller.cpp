@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <string>
 
 namespace {
 
@@ -23,6 +24,7 @@ void run_mrf(benchmark::State& state, flock::core::MrfParams params) {
   }
   state.counters["candidates"] = static_cast<double>(sut.candidates().size());
   state.counters["iterations"] = iterations / static_cast<double>(state.iterations());
+  state.SetLabel(std::string(sut.isa()));  // the step's instruction-set level (FLOCK_MRF_ISA)
 }
 
 void BM_MrfStep2D(benchmark::State& state) { run_mrf(state, flock::bench::params_2d()); }

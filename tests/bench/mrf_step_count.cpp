@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   const auto c = flock::bench::make_clique(dimension);
   flock::core::ControlOutput out;
   for (int i = 0; i < steps; ++i) out = sut->step(c.self, c.neighbours, c.leader, params.period_s);
-  std::printf("chosen %d energy %.17g iterations %d\n", out.chosen_index, out.chosen_energy, out.iterations);
+  std::printf("isa %.*s chosen %d energy %.17g iterations %d\n", static_cast<int>(sut->isa().size()), sut->isa().data(),
+              out.chosen_index, out.chosen_energy, out.iterations);
   return 0;
 }

@@ -1,6 +1,7 @@
 add_executable(unit_core
   core/test_potentials.cpp
   core/test_mrf_controller.cpp
+  core/test_mrf_isa.cpp
   core/test_controller_factory.cpp
   core/test_selection_metrics.cpp
   core/test_paths_models_config.cpp

@@ -142,6 +142,27 @@ TEST(MrfController, NonFiniteStateGivesAnInvalidHoverOutput) {
   EXPECT_TRUE(ok.velocity_cmd_mps.allFinite());
 }
 
+TEST(MrfController, ANeighbourAlreadyInsideTheCollisionGapGivesFiniteBeliefsAndAnEscape) {
+  // Neighbour at rest 0.14 m away along (0.62, −0.78), inside 2·r_coll = 0.24 m, t_p = 0.5: every
+  // label of self against most of the neighbour's costs the penalty 1e4, so the allowed minimum
+  // energy is in the thousands while the zero-padded labels (refused) stay near the unary terms:
+  // exp(e_min − E) of a pad once overflowed and 0·inf made every belief NaN. Now Q is finite,
+  // sums to 1, and the chosen input points away from the neighbour.
+  MrfParams p;
+  p.horizon_s = 0.5;
+  const auto sut = make(p);
+  const Vec3 offset(0.087, -0.109, 0);
+  const std::vector<VehicleState> nb{at(3, offset)};
+  const auto out = sut.step(at(2, Vec3::Zero()), nb, std::nullopt, 0.05);
+  ASSERT_EQ(sut.belief_count(), 2);
+  for (int node = 0; node < 2; ++node) {
+    EXPECT_TRUE(sut.belief(node).allFinite()) << "node " << node;
+    EXPECT_NEAR(sut.belief(node).sum(), 1.0, 1e-9) << "node " << node;
+  }
+  EXPECT_TRUE(std::isfinite(out.chosen_energy));
+  EXPECT_LT(out.input_mps2.dot(offset), 0.0);
+}
+
 TEST(MrfController, MirrorTiesGoToTheLowerIndex) {
   // Leader far ahead on the +x axis flying +x; self at rest at the origin. The problem is
   // symmetric about the x axis, so direction j = 1 (θ = π/3, +y side) and j = 2 (θ = 2π/3, −y

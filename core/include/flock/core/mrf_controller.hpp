@@ -13,14 +13,20 @@
 // scratch workspace held by the object (no thread-local or global state), so a step allocates
 // nothing once warm. One MrfController serves one thread at a time: concurrent step() calls on
 // the same object are a data race; give each thread its own copy (copies are independent).
+//
+// Instruction sets: the step is compiled once per x86-64 level the build holds (the library's own
+// flags, and in a portable build also x86-64-v3 and x86-64-v4; core/CMakeLists.txt), and
+// create() picks the best one this CPU runs, or the one FLOCK_MRF_ISA names. The variants differ
+// in float rounding only (FMA, vector width); tests/unit/core/test_mrf_isa.cpp bounds it.
 
 #include "flock/core/controller.hpp"
+#include "flock/core/detail/mrf_isa.hpp"
 #include "flock/core/mrf_params.hpp"
 
 #include <Eigen/Core>
 
 #include <expected>
-#include <memory>
+#include <string_view>
 #include <vector>
 
 namespace flock::core {
@@ -28,6 +34,17 @@ namespace flock::core {
 class MrfController final : public Controller {
  public:
   static std::expected<MrfController, ParamError> create(const MrfParams& params);
+  /// The same with the step compiled for one instruction-set level by name (one of isa_levels()).
+  static std::expected<MrfController, ParamError> create(const MrfParams& params, std::string_view isa);
+  /// The levels this binary holds that this CPU runs, best first ("x86-64-v4", "x86-64-v3",
+  /// "default" = the library's own compiler flags). create() takes the first, or FLOCK_MRF_ISA.
+  static std::vector<std::string_view> isa_levels();
+
+  MrfController(const MrfController& other);
+  MrfController(MrfController&& other) noexcept;
+  MrfController& operator=(const MrfController& other);
+  MrfController& operator=(MrfController&& other) noexcept;
+  ~MrfController() override;
 
   ControlOutput step(const VehicleState& self, std::span<const VehicleState> neighbours,
                      const std::optional<VehicleState>& leader, double dt_s) const override;
@@ -40,72 +57,21 @@ class MrfController final : public Controller {
   /// Diagnostics of the last step() on this object: the follower nodes of its clique (0 = self,
   /// then the finite neighbours other than self, in input order); 0 before any or after an
   /// invalid step.
-  int belief_count() const { return ws_.node_count; }
+  int belief_count() const;
   /// The final mean-field belief Q of follower node `node` (< belief_count()) over candidates(),
   /// the one the chosen energy was computed against.
   Eigen::ArrayXd belief(int node) const;
+  /// The instruction-set level this object's step runs (one of isa_levels()).
+  std::string_view isa() const;
 
  private:
-  /// One follower node of the local clique: its predicted candidate outcomes and its belief Q.
-  struct Node {
-    Eigen::MatrixX3d position_m;  // C×3 predicted positions
-    Eigen::MatrixX3d velocity_mps;  // C×3 predicted velocities
-    Eigen::MatrixX3d heading;     // C×3 unit predicted velocities (0 rows where |v'| ≈ 0)
-    Eigen::ArrayXd speed_mps;     // |v'| per candidate
-    Eigen::ArrayXd allowed;       // 1 feasible, 0 refused
-    Eigen::ArrayXd unary;         // Ψ_acc + Ψ_vel + leader pair
-    Eigen::ArrayXd q;
-    bool braking = false;
-  };
-  /// The leader's node: its single label, its own prediction (Q = 1).
-  struct LeaderNode {
-    bool present = false;
-    Vec3 velocity_mps = Vec3::Zero();  // current: v_l of Ψ_vel
-    Vec3 predicted_position_m = Vec3::Zero();
-    Vec3 predicted_velocity_mps = Vec3::Zero();
-  };
-  /// Scratch memory of one step, sized to the largest clique seen (padded candidate count C).
-  struct Workspace {
-    std::vector<const VehicleState*> members;
-    std::vector<Node> nodes;
-    int node_count = 0;
-    Eigen::ArrayXd turn_cos, turn_rad, speed_error_mps, leader_distance_m, leader_separation,
-        leader_cos, leader_angle_rad;
-    // Pair tables, single precision (see pair_energies): for a < b, fwd is node a's energy for
-    // its label x against b's label y, bwd is node b's energy for y against x.
-    std::vector<Eigen::ArrayXXf> fwd, bwd;
-    std::vector<Eigen::MatrixX3f> heading_f;
-    std::vector<Eigen::ArrayXXf> row_rate, col_rate;  // |v'|·t_p/k_l along rows / columns
-    std::vector<Eigen::ArrayX<bool>> still;
-    Eigen::ArrayXXf dist_m, separation, cosang, angle_rad;
-    std::vector<Eigen::VectorXf> q_f;
-    Eigen::VectorXf partial;
-    Eigen::ArrayXd energy, q_new;
-  };
-
-  explicit MrfController(const MrfParams& params);
-
-  // The stages of step(), in order; each reads and writes ws_.
-  LeaderNode predict_leader(const std::optional<VehicleState>& leader) const;
-  void gather_clique(const VehicleState& self, std::span<const VehicleState> neighbours) const;
-  void predict_candidates(const VehicleState& s, Node& nd) const;  // prediction + feasibility
-  void unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const;
-  void pair_energies() const;
-  void add_pair_energies(int a, Eigen::ArrayXd& energy) const;
-  void mean_field(ControlOutput& out) const;
-  void choose(const VehicleState& self, double dt_s, ControlOutput& out) const;
-
-  int pair_index(int a, int b) const { return a * ws_.node_count - a * (a + 1) / 2 + (b - a - 1); }
+  MrfController(const MrfParams& params, const flock_mrf_isa::Ops& ops);
 
   MrfParams params_;
   std::vector<Vec3> candidates_;
-  int padded_count_ = 0;                                  // candidates rounded up to 8
-  Eigen::MatrixX3d padded_candidates_;                    // padded_count_ × 3, pads are zero
-  Eigen::ArrayXd padded_norms_;                           // |u| per padded candidate
-  Eigen::ArrayXd real_mask_;                              // 1 for real candidates, 0 for pads
-  Eigen::ArrayXd input_magnitude_cost_;                   // exp(|u|/k_c) per candidate
-  Eigen::ArrayXXf offset_x_m_, offset_y_m_, offset_z_m_;  // t_p²/2·(u_x − u_y) per axis
-  mutable Workspace ws_;                                  // see the threading contract above
+  const flock_mrf_isa::Ops* ops_ = nullptr;
+  void* engine_ = nullptr;                                   // owned, made by ops_
+  mutable std::vector<flock_mrf_isa::Vehicle> neighbours_;  // step()'s input buffer
 };
 
 }  // namespace flock::core

@@ -1,0 +1,88 @@
+#pragma once
+// The MRF step itself (algorithm.md §3–§6), behind MrfController (see mrf_controller.hpp for the
+// algorithm and the threading contract). This file and mrf_engine.cpp are compiled once per
+// instruction-set level with the names `flock` and `Eigen` defined to per-level names, so each
+// level holds its own copy of every inline function and template it uses (core/CMakeLists.txt).
+
+#include "flock/core/controller.hpp"
+#include "flock/core/mrf_params.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace flock::core::detail {
+
+class MrfEngine {
+ public:
+  MrfEngine(const MrfParams& params, std::vector<Vec3> candidates);
+
+  ControlOutput step(const VehicleState& self, std::span<const VehicleState> neighbours,
+                     const std::optional<VehicleState>& leader, double dt_s) const;
+  int belief_count() const { return ws_.node_count; }
+  Eigen::ArrayXd belief(int node) const;
+
+ private:
+  /// One follower node of the local clique: its predicted candidate outcomes and its belief Q.
+  struct Node {
+    Eigen::MatrixX3d position_m;  // C×3 predicted positions
+    Eigen::MatrixX3d velocity_mps;  // C×3 predicted velocities
+    Eigen::MatrixX3d heading;     // C×3 unit predicted velocities (0 rows where |v'| ≈ 0)
+    Eigen::ArrayXd speed_mps;     // |v'| per candidate
+    Eigen::ArrayXd allowed;       // 1 feasible, 0 refused
+    Eigen::ArrayXd unary;         // Ψ_acc + Ψ_vel + leader pair
+    Eigen::ArrayXd q;
+    bool braking = false;
+  };
+  /// The leader's node: its single label, its own prediction (Q = 1).
+  struct LeaderNode {
+    bool present = false;
+    Vec3 velocity_mps = Vec3::Zero();  // current: v_l of Ψ_vel
+    Vec3 predicted_position_m = Vec3::Zero();
+    Vec3 predicted_velocity_mps = Vec3::Zero();
+  };
+  /// Scratch memory of one step, sized to the largest clique seen (padded candidate count C).
+  struct Workspace {
+    std::vector<const VehicleState*> members;
+    std::vector<Node> nodes;
+    int node_count = 0;
+    Eigen::ArrayXd turn_cos, turn_rad, speed_error_mps, leader_distance_m, leader_separation,
+        leader_cos, leader_angle_rad;
+    // Pair tables, single precision (see pair_energies): for a < b, fwd is node a's energy for
+    // its label x against b's label y, bwd is node b's energy for y against x.
+    std::vector<Eigen::ArrayXXf> fwd, bwd;
+    std::vector<Eigen::MatrixX3f> heading_f;
+    std::vector<Eigen::ArrayXXf> row_rate, col_rate;  // |v'|·t_p/k_l along rows / columns
+    std::vector<Eigen::ArrayX<bool>> still;
+    Eigen::ArrayXXf dist_m, separation, cosang, angle_rad;
+    std::vector<Eigen::VectorXf> q_f;
+    Eigen::VectorXf partial;
+    Eigen::ArrayXd energy, q_new;
+  };
+
+  // The stages of step(), in order; each reads and writes ws_.
+  LeaderNode predict_leader(const std::optional<VehicleState>& leader) const;
+  void gather_clique(const VehicleState& self, std::span<const VehicleState> neighbours) const;
+  void predict_candidates(const VehicleState& s, Node& nd) const;  // prediction + feasibility
+  void unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const;
+  void pair_energies() const;
+  void add_pair_energies(int a, Eigen::ArrayXd& energy) const;
+  void mean_field(ControlOutput& out) const;
+  void choose(const VehicleState& self, double dt_s, ControlOutput& out) const;
+
+  int pair_index(int a, int b) const { return a * ws_.node_count - a * (a + 1) / 2 + (b - a - 1); }
+
+  MrfParams params_;
+  std::vector<Vec3> candidates_;
+  int padded_count_ = 0;                                  // candidates rounded up to 8
+  Eigen::MatrixX3d padded_candidates_;                    // padded_count_ × 3, pads are zero
+  Eigen::ArrayXd padded_norms_;                           // |u| per padded candidate
+  Eigen::ArrayXd real_mask_;                              // 1 for real candidates, 0 for pads
+  Eigen::ArrayXd input_magnitude_cost_;                   // exp(|u|/k_c) per candidate
+  Eigen::ArrayXXf offset_x_m_, offset_y_m_, offset_z_m_;  // t_p²/2·(u_x − u_y) per axis
+  mutable Workspace ws_;                                  // see MrfController's threading contract
+};
+
+}  // namespace flock::core::detail
