@@ -15,6 +15,7 @@ add_library(flock_core STATIC
   src/velocity_estimator.cpp
   src/jog.cpp
   src/guidance.cpp
+  src/spatial_grid.cpp
   src/vehicle_params.cpp
 )
 add_library(flock::core ALIAS flock_core)

@@ -293,8 +293,9 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
     return fail(origin, line_of("olfati." + ok.error().field), "olfati." + ok.error().message);
   if (auto ok = veh.validate(); !ok)
     return fail(origin, line_of("vehicle." + ok.error().field), "vehicle." + ok.error().message);
-  if (sc.vehicles < 1 || sc.vehicles > 500)
-    return fail(origin, line_of("scenario.vehicles"), "scenario.vehicles = " + std::to_string(sc.vehicles) + " must be in 1..500");
+  if (sc.vehicles < 1 || sc.vehicles > kMaxVehicles)
+    return fail(origin, line_of("scenario.vehicles"), "scenario.vehicles = " + std::to_string(sc.vehicles) +
+                                                          " must be in 1.." + std::to_string(kMaxVehicles));
   if (!(sc.duration_s > 0)) return fail(origin, line_of("scenario.duration_s"), "scenario.duration_s must be > 0");
   if (!(sc.init_box_m >= 0)) return fail(origin, line_of("scenario.init_box_m"), "scenario.init_box_m must be >= 0");
   if (!(sc.altitude_m >= kMinAltitudeM && sc.altitude_m <= kMaxAltitudeM))

@@ -21,8 +21,11 @@ std::expected<std::unique_ptr<core::Guidance>, std::string> make_follower_guidan
                                                                                    const std::string& name) {
   auto c = make_controller(preset, name);
   if (!c) return std::unexpected(c.error());
-  return core::make_follower_guidance(
-      std::move(*c), {preset.mrf.k_neighbours, preset.mrf.sensing_radius_m, preset.mrf.leader_within_k});
+  return core::make_follower_guidance(std::move(*c), follower_guidance_params(preset));
+}
+
+core::FollowerGuidanceParams follower_guidance_params(const Preset& preset) {
+  return {preset.mrf.k_neighbours, preset.mrf.sensing_radius_m, preset.mrf.leader_within_k};
 }
 
 std::expected<std::unique_ptr<core::Guidance>, std::string> make_leader_guidance(const Preset& preset) {

@@ -1,6 +1,7 @@
 #include "flock/core/metrics.hpp"
 
 #include "flock/core/potentials.hpp"
+#include "flock/core/spatial_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,15 +41,24 @@ InstantMetrics compute_instant_metrics(std::span<const VehicleState> vehicles,
   m.order = order_count > 0 ? order_sum / order_count : 1.0;
 
   if (n < 2) return m;
+  // Nearest-other distances and unsafe pairs from a grid (spatial_grid.hpp): the same distances
+  // and comparisons as a scan of every pair, in O(N) instead of O(N²).
+  std::vector<Vec3> positions_m(n);
+  for (std::size_t i = 0; i < n; ++i) positions_m[i] = vehicles[i].position_m;
+  const UniformGrid grid(positions_m);
+  const double unsafe_below_m = 2.0 * collision_radius_m;
+  std::vector<GridHit> hits;
   m.d_min_m = std::numeric_limits<double>::infinity();
   double d_sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const double d = (vehicles[i].position_m - vehicles[j].position_m).norm();
-      nearest = std::min(nearest, d);
-      if (d < 2.0 * collision_radius_m) m.unsafe = true;
+    grid.nearest(positions_m[i], 2, hits);  // itself and the nearest other (ties included)
+    for (const auto& h : hits)
+      if (h.index != i) nearest = std::min(nearest, h.distance_m);
+    if (!m.unsafe) {
+      grid.within(positions_m[i], unsafe_below_m, hits);
+      for (const auto& h : hits)
+        if (h.index != i && h.distance_m < unsafe_below_m) m.unsafe = true;
     }
     m.d_min_m = std::min(m.d_min_m, nearest);
     m.d_max_m = std::max(m.d_max_m, nearest);

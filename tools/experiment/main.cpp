@@ -1,9 +1,13 @@
 // flock-experiment: headless, in-process flocking experiments (core + vehicle model, no DDS).
+#include "flock/common/config.hpp"
 #include "flock/experiment/commands.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <thread>
 
 int main(int argc, char** argv) {
   CLI::App app{"flock-experiment: reproduce the MRF flocking paper's simulation in-process, no DDS.\n"
@@ -18,12 +22,17 @@ int main(int argc, char** argv) {
     sub->add_option("--preset", args.preset, "Preset name (config/presets) or .conf path")->capture_default_str();
     sub->add_option("--out", args.out_dir, "Output folder")->required();
     sub->add_option("--vehicles", args.vehicles, "Override the scenario's vehicle count (leader included)")
-        ->check(CLI::Range(1, 500));
+        ->check(CLI::Range(1, flock::config::kMaxVehicles));
     sub->add_option("--duration", args.duration_s, "Override the scenario's duration in seconds")
         ->check(CLI::PositiveNumber);
     sub->add_option("--record-every", args.record_every, "Record one control step in N")->check(CLI::Range(1, 1000));
     sub->add_flag("--plot", args.plot, "Also write PNG figures (needs python3-matplotlib)");
     sub->add_flag("!--no-timing", args.timing, "Do not time controller steps (summary byte-stable)");
+    sub->add_option("--threads", args.threads,
+                    "Threads that step the vehicles (default: the hardware's, " +
+                        std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+                        " here); the result is the same for any number")
+        ->check(CLI::Range(1, 256));
     sub->add_option("--set", args.sets, "Override a preset value: section.key=value (repeatable)");
     sub->add_option("--mocap-noise-m", args.mocap_noise_m,
                     "See every vehicle through motion capture: 1-sigma position noise per axis in metres, "

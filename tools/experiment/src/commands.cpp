@@ -46,7 +46,7 @@ int run_command(const CommonArgs& args, const std::string& controller, unsigned 
     std::cerr << "flock-experiment: " << preset.error() << "\n";
     return 2;
   }
-  RunOptions opt{controller, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz};
+  RunOptions opt{controller, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz, args.threads};
   const auto t0 = std::chrono::steady_clock::now();
   auto rec = run(*preset, opt);
   if (!rec) {
@@ -92,7 +92,7 @@ int compare_command(const CommonArgs& args, int seeds, unsigned first_seed, cons
     ControllerRuns cr{n, {}};
     for (int s = 0; s < seeds; ++s) {
       const unsigned seed = first_seed + static_cast<unsigned>(s);
-      auto rec = run(*preset, RunOptions{n, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz});
+      auto rec = run(*preset, RunOptions{n, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz, args.threads});
       if (!rec) {
         std::cerr << "flock-experiment: " << rec.error() << "\n";
         return 2;

@@ -1,6 +1,7 @@
 #include "flock/experiment/experiment.hpp"
 
 #include "flock/common/flight_setup.hpp"
+#include "flock/core/spatial_grid.hpp"
 #include "flock/core/velocity_estimator.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
@@ -8,8 +9,16 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
+#include <thread>
 
 namespace flock::experiment {
+namespace {
+
+// Below this many vehicles a step is cheaper than waking a second thread.
+constexpr int kParallelFrom = 16;
+
+}  // namespace
 
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options) {
   const int n = preset.scenario.vehicles;
@@ -62,6 +71,11 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
   for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);
+  std::vector<core::Vec3> follower_positions_m(static_cast<std::size_t>(n - 1));
+  std::vector<double> step_us(n, 0.0);
+  const auto rule = config::follower_guidance_params(preset);
+  const auto k_nearest = static_cast<std::size_t>(std::max(rule.k_neighbours, 0));
+  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -74,21 +88,44 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
         states[i].velocity_mps = models[i]->velocity_mps();
       }
     }
-    for (int i = 0; i < n; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      // Every vehicle's state, its own included (guidance skips its own id).
-      core::GuidanceOutput out = guidance[i]->step(states[i], states, {}, t, dt);
-      if (i > 0 && options.measure_step_time && k % options.record_every == 0) {
-        const auto t1 = std::chrono::steady_clock::now();
-        recorder.add_step_time_us(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    // The followers' candidates come from a grid over the followers (spatial_grid.hpp): the
+    // k + 1 nearest (self included, ties included) within the sensing radius, plus the leader.
+    // select_neighbours keeps the k nearest of those, the very ones it finds among every state,
+    // so a follower's step is the one it would take over all of them. The leader's guard looks at
+    // every vehicle (one vehicle: O(N)).
+    for (int i = 1; i < n; ++i) follower_positions_m[i - 1] = states[i].position_m;
+    const core::UniformGrid grid(options.neighbour_grid ? follower_positions_m : std::vector<core::Vec3>{});
+    const bool timed = options.measure_step_time && k % options.record_every == 0;
+#pragma omp parallel num_threads(threads) if (threads > 1 && n >= kParallelFrom)
+    {
+      // Each vehicle's step reads the states of this step and writes its own slots only, and
+      // each Guidance (and its controller's workspace) belongs to one vehicle, so the threads
+      // share nothing mutable and the result does not depend on their number.
+      std::vector<core::GridHit> hits;
+      std::vector<core::VehicleState> candidates;
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        std::span<const core::VehicleState> others = states;
+        if (i > 0 && options.neighbour_grid) {
+          grid.nearest(states[i].position_m, k_nearest + 1, hits, rule.sensing_radius_m);
+          candidates.clear();
+          candidates.push_back(states[0]);
+          for (const auto& h : hits) candidates.push_back(states[h.index + 1]);
+          others = candidates;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
+        if (timed) step_us[i] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
+        auto& fv = frame[i];
+        fv.state = states[i];
+        fv.state.last_input_mps2 = out.input_mps2;
+        fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
+        fv.neighbour_ids = std::move(out.neighbour_ids);
       }
-      commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
-      auto& fv = frame[i];
-      fv.state = states[i];
-      fv.state.last_input_mps2 = out.input_mps2;
-      fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
-      fv.neighbour_ids = std::move(out.neighbour_ids);
     }
+    if (timed)
+      for (int i = 1; i < n; ++i) recorder.add_step_time_us(step_us[i]);
     if (k % options.record_every == 0) recorder.record(t, frame);
     for (int i = 0; i < n; ++i) {
       states[i].last_input_mps2 = frame[i].state.last_input_mps2;
@@ -107,8 +144,11 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
         estimators[i].update(fix_t, fix);
       }
     }
-    if (t + dt > now)
-      for (auto& m : models) m->advance(now, t + dt - now);
+    if (t + dt > now) {
+      // Each model owns its state and its noise generator.
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= kParallelFrom)
+      for (int i = 0; i < n; ++i) models[i]->advance(now, t + dt - now);
+    }
   }
   return recorder;
 }

@@ -89,7 +89,7 @@ int tune_command(const CommonArgs& args, const std::string& controller, int budg
     trial.d_min_m = std::numeric_limits<double>::infinity();
     long unsafe = 0;
     for (int s = 0; s < seeds; ++s) {
-      auto rec = run(*preset, RunOptions{controller, first_seed + static_cast<unsigned>(s), false, 1, args.mocap_noise_m, args.mocap_rate_hz});
+      auto rec = run(*preset, RunOptions{controller, first_seed + static_cast<unsigned>(s), false, 1, args.mocap_noise_m, args.mocap_rate_hz, args.threads});
       if (!rec) {
         std::cerr << "flock-experiment: " << rec.error() << "\n";
         return 2;

@@ -27,6 +27,9 @@ struct ConfigError {
 
 /// Config and waypoint files larger than this are refused (a config is a few kB).
 inline constexpr std::size_t kMaxFileBytes = 1 << 20;
+/// scenario.vehicles must lie in [1, kMaxVehicles]: the batch runner's 10 000-vehicle swarms (a
+/// process per vehicle, flock-swarm, has its own, lower cap).
+inline constexpr int kMaxVehicles = 10000;
 /// scenario.altitude_m must lie in [kMinAltitudeM, kMaxAltitudeM]: above the floor, below a lab ceiling.
 inline constexpr double kMinAltitudeM = 0.2;
 inline constexpr double kMaxAltitudeM = 10.0;

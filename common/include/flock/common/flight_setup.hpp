@@ -21,6 +21,9 @@ inline constexpr double kLeaderPositionGain_per_s = 1.0;
 std::expected<std::unique_ptr<core::Controller>, std::string> make_controller(const Preset& preset,
                                                                                const std::string& name);
 
+/// The preset's neighbour rule (k, sensing radius, leader within k), for every controller.
+core::FollowerGuidanceParams follower_guidance_params(const Preset& preset);
+
 /// A follower's guidance: the controller `name` on the preset's neighbour rule.
 std::expected<std::unique_ptr<core::Guidance>, std::string> make_follower_guidance(const Preset& preset,
                                                                                    const std::string& name);

@@ -21,6 +21,7 @@ struct CommonArgs {
   int record_every = 1;
   double mocap_noise_m = 0.0;   ///< RunOptions::mocap_noise_m
   double mocap_rate_hz = 120.0; ///< RunOptions::mocap_rate_hz
+  int threads = 0;              ///< RunOptions::threads (0: the hardware's)
   std::vector<std::string> sets;  ///< --set section.key=value overrides
 };
 

@@ -25,6 +25,12 @@ struct RunOptions {
   /// flock-mocap-bridge does (seeded by `seed`).
   double mocap_noise_m = 0.0;
   double mocap_rate_hz = 120.0;
+  /// Threads for the vehicles' steps and physics (0: std::thread::hardware_concurrency()). The
+  /// result is the same for any number.
+  int threads = 0;
+  /// true: each follower is handed the states a grid finds for it (O(N) per step); false: every
+  /// state (O(N²)), the reference the grid must reproduce exactly (tests compare the two).
+  bool neighbour_grid = true;
 };
 
 /// Runs one flight; the recorder holds every recorded step.
