@@ -129,6 +129,8 @@ std::expected<void, std::string> write_file_atomically(const std::string& path, 
 
 std::expected<void, std::string> RunRecorder::stream_to(const std::string& dir) {
   namespace fs = std::filesystem;
+  // The rows streamed so far are no longer held, so they cannot be replayed into a second file.
+  if (frames_dropped_) return std::unexpected("timeseries.csv is already streamed to '" + stream_dir_ + "'");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return std::unexpected("cannot create run folder '" + dir + "': " + ec.message());
@@ -139,6 +141,9 @@ std::expected<void, std::string> RunRecorder::stream_to(const std::string& dir) 
   stream_error_.clear();
   bool ok = put(stream_.get(), kCsvHeader);
   for (std::size_t i = 0; i < frames_.size() && ok; ++i) ok = put(stream_.get(), csv_rows(times_s_[i], frames_[i], metrics_[i]));
+  frames_dropped_ = frames_dropped_ || !frames_.empty();
+  frames_.clear();
+  frames_.shrink_to_fit();
   next_flush_t_s_ = (times_s_.empty() ? 0.0 : times_s_.back()) + kFlushPeriod_s;
   if (!ok || !flush()) return std::unexpected("write error on '" + path + "': " + std::strerror(errno));
   return {};
@@ -166,15 +171,30 @@ void RunRecorder::record(double t_s, const std::vector<RecordedVehicle>& vehicle
   }
   metrics_.push_back(core::compute_instant_metrics(states, neighbours, info_.collision_radius_m));
   times_s_.push_back(t_s);
-  frames_.push_back(std::move(frame));
+  // Effort over every follower sample; path length per follower.
+  vehicles_max_ = std::max(vehicles_max_, static_cast<int>(frame.size()));
+  for (const auto& v : frame) {
+    if (v.state.role == core::Role::kLeader) continue;
+    const double u = v.state.last_input_mps2.norm();
+    ++effort_count_;
+    const double delta = u - effort_mean_;
+    effort_mean_ += delta / static_cast<double>(effort_count_);
+    effort_m2_ += delta * (u - effort_mean_);
+    auto it = last_position_m_.find(v.state.id);
+    if (it != last_position_m_.end()) path_m_[v.state.id] += (v.state.position_m - it->second).norm();
+    else path_m_[v.state.id] = 0.0;
+    last_position_m_[v.state.id] = v.state.position_m;
+  }
   if (stream_ && stream_error_.empty()) {
-    if (!put(stream_.get(), csv_rows(t_s, frames_.back(), metrics_.back()))) {
+    if (!put(stream_.get(), csv_rows(t_s, frame, metrics_.back()))) {
       stream_error_ = "write error on '" + stream_dir_ + "/timeseries.csv': " + std::strerror(errno);
     } else if (t_s >= next_flush_t_s_) {
       next_flush_t_s_ = t_s + kFlushPeriod_s;
       (void)flush();
     }
   }
+  if (stream_) frames_dropped_ = true;  // its rows are in the stream (or its error)
+  else frames_.push_back(std::move(frame));
 }
 
 RunSummary RunRecorder::summarize() const {
@@ -183,7 +203,7 @@ RunSummary RunRecorder::summarize() const {
   const std::size_t n = times_s_.size();
   if (n == 0) return s;
   s.duration_s = times_s_.back() - times_s_.front() + info_.dt_s;
-  for (const auto& f : frames_) s.vehicles = std::max<int>(s.vehicles, static_cast<int>(f.size()));
+  s.vehicles = vehicles_max_;
 
   const double d_t = info_.desired_distance_m;
   std::optional<std::size_t> formed_at;
@@ -223,33 +243,14 @@ RunSummary RunRecorder::summarize() const {
     if (m.unsafe) ++s.unsafe_steps;
   }
 
-  // Effort over every follower sample; path length per follower, then the mean.
-  double e_mean = 0, e_m2 = 0;  // Welford: no cancellation in the variance
-  long e_count = 0;
-  std::map<int, double> path_m;
-  std::map<int, core::Vec3> last_pos;
-  for (const auto& frame : frames_) {
-    for (const auto& v : frame) {
-      if (v.state.role == core::Role::kLeader) continue;
-      const double u = v.state.last_input_mps2.norm();
-      ++e_count;
-      const double delta = u - e_mean;
-      e_mean += delta / static_cast<double>(e_count);
-      e_m2 += delta * (u - e_mean);
-      auto it = last_pos.find(v.state.id);
-      if (it != last_pos.end()) path_m[v.state.id] += (v.state.position_m - it->second).norm();
-      else path_m[v.state.id] = 0.0;
-      last_pos[v.state.id] = v.state.position_m;
-    }
+  if (effort_count_ > 0) {
+    s.effort_mean_mps2 = effort_mean_;
+    s.effort_std_mps2 = std::sqrt(effort_m2_ / static_cast<double>(effort_count_));
   }
-  if (e_count > 0) {
-    s.effort_mean_mps2 = e_mean;
-    s.effort_std_mps2 = std::sqrt(e_m2 / static_cast<double>(e_count));
-  }
-  if (!path_m.empty()) {
+  if (!path_m_.empty()) {
     double total = 0;
-    for (const auto& [id, len] : path_m) total += len;
-    s.path_length_mean_m = total / static_cast<double>(path_m.size());
+    for (const auto& [id, len] : path_m_) total += len;
+    s.path_length_mean_m = total / static_cast<double>(path_m_.size());
   }
   s.step_time_us_median = median(step_times_us_);
   return s;
@@ -295,6 +296,8 @@ std::expected<RunSummary, std::string> RunRecorder::write(const std::string& dir
     const int closed = std::fclose(stream_.release());
     if (!ok) return std::unexpected(stream_error_);
     if (closed != 0) return std::unexpected("write error on '" + dir + "/timeseries.csv': " + std::strerror(errno));
+  } else if (frames_dropped_) {
+    return std::unexpected("timeseries.csv was streamed to '" + stream_dir_ + "', not '" + dir + "'");
   } else {
     std::string csv = kCsvHeader;
     for (std::size_t i = 0; i < frames_.size(); ++i) csv += csv_rows(times_s_[i], frames_[i], metrics_[i]);

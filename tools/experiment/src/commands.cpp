@@ -47,6 +47,7 @@ int run_command(const CommonArgs& args, const std::string& controller, unsigned 
     return 2;
   }
   RunOptions opt{controller, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz, args.threads};
+  opt.stream_dir = args.out_dir;
   const auto t0 = std::chrono::steady_clock::now();
   auto rec = run(*preset, opt);
   if (!rec) {
@@ -92,12 +93,14 @@ int compare_command(const CommonArgs& args, int seeds, unsigned first_seed, cons
     ControllerRuns cr{n, {}};
     for (int s = 0; s < seeds; ++s) {
       const unsigned seed = first_seed + static_cast<unsigned>(s);
-      auto rec = run(*preset, RunOptions{n, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz, args.threads});
+      const std::string dir = (std::filesystem::path(args.out_dir) / (n + "-seed" + std::to_string(seed))).string();
+      RunOptions opt{n, seed, args.timing, args.record_every, args.mocap_noise_m, args.mocap_rate_hz, args.threads};
+      opt.stream_dir = dir;
+      auto rec = run(*preset, opt);
       if (!rec) {
         std::cerr << "flock-experiment: " << rec.error() << "\n";
         return 2;
       }
-      const std::string dir = (std::filesystem::path(args.out_dir) / (n + "-seed" + std::to_string(seed))).string();
       auto sum = rec->write(dir, args.plot && s == 0);
       if (!sum) {
         std::cerr << "flock-experiment: " << sum.error() << "\n";

@@ -68,6 +68,8 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
                        preset.mrf.desired_distance_m(), preset.mrf.collision_radius_m};
   info.dt_s = dt * options.record_every;
   common::RunRecorder recorder(info);
+  if (!options.stream_dir.empty())
+    if (auto streaming = recorder.stream_to(options.stream_dir); !streaming) return std::unexpected(streaming.error());
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
   for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);

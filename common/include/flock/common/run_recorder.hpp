@@ -6,7 +6,9 @@
 //
 // With stream_to(dir), timeseries.csv is written as the run goes: every record() appends its rows
 // and the file is flushed at least once per second of t_s (and on flush()), so a killed process
-// leaves every second up to its end on disk. summary.json is written atomically (a temporary file,
+// leaves every second up to its end on disk. A streaming recorder keeps no frame once its rows are
+// written (the summary's effort and path length are accumulated as frames come), so its memory
+// does not grow with vehicles × steps, only with steps (one InstantMetrics each). summary.json is written atomically (a temporary file,
 // fsync, rename) and says whether the run was interrupted. Every write is checked.
 //
 // timeseries.csv has one row per (step, vehicle): t_s, id, role, mode, px, py, pz, vx, vy, vz,
@@ -83,8 +85,15 @@ class RunRecorder {
  private:
   RunInfo info_;
   std::vector<double> times_s_;
-  std::vector<std::vector<RecordedVehicle>> frames_;
+  std::vector<std::vector<RecordedVehicle>> frames_;  ///< only while not streaming
+  bool frames_dropped_ = false;                       ///< some frame went to the stream only
   std::vector<core::InstantMetrics> metrics_;
+  // The summary's per-sample figures, accumulated in record order (Welford for the effort).
+  int vehicles_max_ = 0;
+  double effort_mean_ = 0.0, effort_m2_ = 0.0;
+  long effort_count_ = 0;
+  std::map<int, double> path_m_;
+  std::map<int, core::Vec3> last_position_m_;
   std::vector<double> step_times_us_;
   struct FileCloser {
     void operator()(std::FILE* f) const { std::fclose(f); }

@@ -31,9 +31,13 @@ struct RunOptions {
   /// true: each follower is handed the states a grid finds for it (O(N) per step); false: every
   /// state (O(N²)), the reference the grid must reproduce exactly (tests compare the two).
   bool neighbour_grid = true;
+  /// Non-empty: timeseries.csv is written into this folder as the run goes and no frame is held
+  /// in memory (RunRecorder::stream_to; write() the recorder to the same folder). Empty: the
+  /// recorder holds every recorded frame, vehicles × steps of them.
+  std::string stream_dir;
 };
 
-/// Runs one flight; the recorder holds every recorded step.
+/// Runs one flight; the recorder holds every recorded step (or has streamed it to stream_dir).
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options);
 
 }  // namespace flock::experiment
