@@ -47,7 +47,7 @@ void BM_ExperimentRealTimeFactor(benchmark::State& state) {
   double factor_sum = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto rec = flock::experiment::run(preset, {"mrf", 1, false, 1});
+    auto rec = flock::experiment::run(preset, {"mrf", 1, false, 1, 0.0, 120.0, 1});  // one thread: pinned to one core
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(rec);
     factor_sum += preset.scenario.duration_s / wall;

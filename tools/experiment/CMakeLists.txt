@@ -1,10 +1,7 @@
 add_library(flock_experiment STATIC src/experiment.cpp src/report.cpp src/commands.cpp src/tune.cpp)
 add_library(flock::experiment ALIAS flock_experiment)
 target_include_directories(flock_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# OpenMP (Debian gcc's libgomp) spreads the vehicles' steps over the cores (src/experiment.cpp).
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-target_link_libraries(flock_experiment PUBLIC flock::core flock::sim_models flock::config flock::runlog
-                      PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(flock_experiment PUBLIC flock::core flock::sim_models flock::config flock::runlog)
 
 add_executable(flock-experiment main.cpp)
 target_link_libraries(flock-experiment PRIVATE flock::experiment CLI11::CLI11)

@@ -1,5 +1,7 @@
 #include "flock/experiment/experiment.hpp"
 
+#include "worker_pool.hpp"
+
 #include "flock/common/flight_setup.hpp"
 #include "flock/core/spatial_grid.hpp"
 #include "flock/core/velocity_estimator.hpp"
@@ -78,6 +80,9 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
   const auto rule = config::follower_guidance_params(preset);
   const auto k_nearest = static_cast<std::size_t>(std::max(rule.k_neighbours, 0));
   const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  WorkerPool pool(n >= kParallelFrom ? threads : 1);
+  std::vector<std::vector<core::GridHit>> hits_of(static_cast<std::size_t>(pool.threads()));
+  std::vector<std::vector<core::VehicleState>> candidates_of(static_cast<std::size_t>(pool.threads()));
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -98,34 +103,30 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     for (int i = 1; i < n; ++i) follower_positions_m[i - 1] = states[i].position_m;
     const core::UniformGrid grid(options.neighbour_grid ? follower_positions_m : std::vector<core::Vec3>{});
     const bool timed = options.measure_step_time && k % options.record_every == 0;
-#pragma omp parallel num_threads(threads) if (threads > 1 && n >= kParallelFrom)
-    {
-      // Each vehicle's step reads the states of this step and writes its own slots only, and
-      // each Guidance (and its controller's workspace) belongs to one vehicle, so the threads
-      // share nothing mutable and the result does not depend on their number.
-      std::vector<core::GridHit> hits;
-      std::vector<core::VehicleState> candidates;
-#pragma omp for schedule(static)
-      for (int i = 0; i < n; ++i) {
-        std::span<const core::VehicleState> others = states;
-        if (i > 0 && options.neighbour_grid) {
-          grid.nearest(states[i].position_m, k_nearest + 1, hits, rule.sensing_radius_m);
-          candidates.clear();
-          candidates.push_back(states[0]);
-          for (const auto& h : hits) candidates.push_back(states[h.index + 1]);
-          others = candidates;
-        }
-        const auto t0 = std::chrono::steady_clock::now();
-        core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
-        if (timed) step_us[i] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-        commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
-        auto& fv = frame[i];
-        fv.state = states[i];
-        fv.state.last_input_mps2 = out.input_mps2;
-        fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
-        fv.neighbour_ids = std::move(out.neighbour_ids);
+    // Each vehicle's step reads the states of this step and writes its own slots only, and each
+    // Guidance (and its controller's workspace) belongs to one vehicle, so the threads share
+    // nothing mutable and the result does not depend on their number.
+    pool.for_each(n, [&](int i, int worker) {
+      std::span<const core::VehicleState> others = states;
+      if (i > 0 && options.neighbour_grid) {
+        auto& hits = hits_of[worker];
+        auto& candidates = candidates_of[worker];
+        grid.nearest(states[i].position_m, k_nearest + 1, hits, rule.sensing_radius_m);
+        candidates.clear();
+        candidates.push_back(states[0]);
+        for (const auto& h : hits) candidates.push_back(states[h.index + 1]);
+        others = candidates;
       }
-    }
+      const auto t0 = std::chrono::steady_clock::now();
+      core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
+      if (timed) step_us[i] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
+      auto& fv = frame[i];
+      fv.state = states[i];
+      fv.state.last_input_mps2 = out.input_mps2;
+      fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
+      fv.neighbour_ids = std::move(out.neighbour_ids);
+    });
     if (timed)
       for (int i = 1; i < n; ++i) recorder.add_step_time_us(step_us[i]);
     if (k % options.record_every == 0) recorder.record(t, frame);
@@ -148,8 +149,7 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     }
     if (t + dt > now) {
       // Each model owns its state and its noise generator.
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= kParallelFrom)
-      for (int i = 0; i < n; ++i) models[i]->advance(now, t + dt - now);
+      pool.for_each(n, [&](int i, int) { models[i]->advance(now, t + dt - now); });
     }
   }
   return recorder;
