@@ -24,15 +24,21 @@ constexpr int kParallelFrom = 16;
 
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options) {
   const int n = preset.scenario.vehicles;
+  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  WorkerPool pool(n >= kParallelFrom ? threads : 1);
   // Every vehicle flies the guidance the agents and the leader fly (common/flight_setup.hpp).
-  std::vector<std::unique_ptr<core::Guidance>> guidance;
+  // The leader's keeps its path clock. A follower's is select_neighbours then a controller, and a
+  // controller is stateless between steps (controller.hpp: what a follower carries from one step
+  // to the next travels in its VehicleState), so the followers share one guidance per thread. Its
+  // scratch memory (MRF: about 0.14 MB) then stays in the cache instead of 10 000 copies (1.4 GB)
+  // being fetched from memory, one per step; the files are the same as with one per vehicle.
   auto leader = config::make_leader_guidance(preset);
   if (!leader) return std::unexpected(leader.error());
-  guidance.push_back(std::move(*leader));
-  for (int i = 1; i < n; ++i) {
+  std::vector<std::unique_ptr<core::Guidance>> follower_guidance;
+  for (int w = 0; w < pool.threads() && n > 1; ++w) {
     auto g = config::make_follower_guidance(preset, options.controller);
     if (!g) return std::unexpected(g.error());
-    guidance.push_back(std::move(*g));
+    follower_guidance.push_back(std::move(*g));
   }
   auto starts = config::start_positions(preset, options.seed);
   if (!starts) return std::unexpected(starts.error());
@@ -74,13 +80,12 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     if (auto streaming = recorder.stream_to(options.stream_dir); !streaming) return std::unexpected(streaming.error());
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
-  for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);
+  (*leader)->on_resume(states[0], 0.0);
+  for (int i = 1; i < n; ++i) follower_guidance.front()->on_resume(states[i], 0.0);
   std::vector<core::Vec3> follower_positions_m(static_cast<std::size_t>(n - 1));
   std::vector<double> step_us(n, 0.0);
   const auto rule = config::follower_guidance_params(preset);
   const auto k_nearest = static_cast<std::size_t>(std::max(rule.k_neighbours, 0));
-  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  WorkerPool pool(n >= kParallelFrom ? threads : 1);
   std::vector<std::vector<core::GridHit>> hits_of(static_cast<std::size_t>(pool.threads()));
   std::vector<std::vector<core::VehicleState>> candidates_of(static_cast<std::size_t>(pool.threads()));
 
@@ -118,7 +123,8 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
         others = candidates;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      core::GuidanceOutput out = guidance[i]->step(states[i], others, {}, t, dt);
+      core::Guidance& g = i == 0 ? **leader : *follower_guidance[static_cast<std::size_t>(worker)];
+      core::GuidanceOutput out = g.step(states[i], others, {}, t, dt);
       if (timed) step_us[i] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
       auto& fv = frame[i];
