@@ -116,10 +116,21 @@ void UniformGrid::nearest(const Vec3& centre_m, std::size_t k, std::vector<GridH
   };
   // Rings of cells at Chebyshev distance r around the centre's cell. After ring r every point
   // nearer than r cells has been seen, so the search stops once the k-th nearest seen is that near.
-  // A centre outside the grid starts at the first ring that reaches it.
+  // A centre outside the grid starts at the first ring that reaches it; one so far out that its
+  // cell index was clamped (kFarCell cells away) is compared with every point instead.
   long first_ring = 0;
-  for (int a = 0; a < 3; ++a) first_ring = std::max({first_ring, -c0[a], c0[a] - (cells_[a] - 1)});
-  for (long r = first_ring;; ++r) {
+  bool clamped = false;
+  for (int a = 0; a < 3; ++a) {
+    first_ring = std::max({first_ring, -c0[a], c0[a] - (cells_[a] - 1)});
+    clamped = clamped || std::abs(c0[a]) >= static_cast<long>(kFarCell);
+  }
+  if (clamped) {
+    for (long z = 0; z < cells_[2]; ++z)
+      for (long y = 0; y < cells_[1]; ++y)
+        for (long x = 0; x < cells_[0]; ++x) scan(x, y, z, centre_m, radius_m, out);
+    first_ring = -1;  // skip the rings
+  }
+  for (long r = first_ring; r >= 0; ++r) {
     long lo[3], hi[3];
     bool overlaps = true, covers_all = true;
     for (int a = 0; a < 3; ++a) {

@@ -123,6 +123,10 @@ TEST(UniformGrid, NonFiniteAndDegenerateInput) {
   EXPECT_TRUE(hits.empty());
   grid.nearest(Vec3(1e9, -1e9, 0), 1, hits);  // far outside: still the nearest
   EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{2}));
+  grid.nearest(Vec3(1e300, 0, 0), 1, hits);  // beyond any cell index
+  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{2}));
+  grid.within(Vec3(-1e300, 0, 0), 1e301, hits);
+  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{0, 2, 4}));
   const UniformGrid empty(std::vector<Vec3>{});
   empty.nearest(Vec3::Zero(), 3, hits);
   EXPECT_TRUE(hits.empty());
