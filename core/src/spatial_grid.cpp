@@ -35,7 +35,11 @@ UniformGrid::UniformGrid(std::span<const Vec3> positions_m, double cell_size_m) 
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
   for (std::size_t i = 0; i < positions_m.size(); ++i) {
-    if (!positions_m[i].allFinite()) continue;
+    if (!positions_m[i].allFinite()) {
+      aside_m_.push_back(positions_m[i]);
+      aside_index_.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
     finite.push_back(static_cast<std::uint32_t>(i));
     lo = lo.cwiseMin(positions_m[i]);
     hi = hi.cwiseMax(positions_m[i]);
@@ -90,9 +94,26 @@ void UniformGrid::scan(long cx, long cy, long cz, const Vec3& centre_m, double r
   }
 }
 
+void UniformGrid::scan_aside(const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const {
+  for (std::size_t s = 0; s < aside_m_.size(); ++s) {
+    const double d = (aside_m_[s] - centre_m).norm();
+    if (d <= radius_m) out.push_back({d, aside_index_[s]});
+  }
+}
+
+void UniformGrid::scan_all(const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const {
+  for (long z = 0; z < cells_[2]; ++z)
+    for (long y = 0; y < cells_[1]; ++y)
+      for (long x = 0; x < cells_[0]; ++x) scan(x, y, z, centre_m, radius_m, out);
+  scan_aside(centre_m, radius_m, out);
+}
+
 void UniformGrid::within(const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const {
   out.clear();
-  if (points_m_.empty() || !centre_m.allFinite() || !(radius_m >= 0.0)) return;
+  if (!(radius_m >= 0.0)) return;
+  if (!centre_m.allFinite()) return scan_all(centre_m, radius_m, out);  // inf: some may be within inf
+  scan_aside(centre_m, radius_m, out);
+  if (points_m_.empty()) return;
   const double reach_m = radius_m + kCellSlack * cell_size_m_;
   long lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -107,13 +128,23 @@ void UniformGrid::within(const Vec3& centre_m, double radius_m, std::vector<Grid
 
 void UniformGrid::nearest(const Vec3& centre_m, std::size_t k, std::vector<GridHit>& out, double radius_m) const {
   out.clear();
-  if (k == 0 || points_m_.empty() || !centre_m.allFinite() || !(radius_m >= 0.0)) return;
-  const long c0[3] = {cell_of(centre_m.x(), 0), cell_of(centre_m.y(), 1), cell_of(centre_m.z(), 2)};
+  if (k == 0 || !(radius_m >= 0.0)) return;
   auto kth_distance = [&] {
     std::nth_element(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k - 1), out.end(),
                      [](const GridHit& a, const GridHit& b) { return a.distance_m < b.distance_m; });
     return out[k - 1].distance_m;
   };
+  auto keep_k_nearest = [&] {
+    if (out.size() < k) return;  // every point within radius_m
+    const double bound_m = kth_distance();
+    std::erase_if(out, [&](const GridHit& h) { return h.distance_m > bound_m; });
+  };
+  if (!centre_m.allFinite() || points_m_.empty()) {
+    scan_all(centre_m, radius_m, out);
+    return keep_k_nearest();
+  }
+  scan_aside(centre_m, radius_m, out);  // inf away (NaN: never within)
+  const long c0[3] = {cell_of(centre_m.x(), 0), cell_of(centre_m.y(), 1), cell_of(centre_m.z(), 2)};
   // Rings of cells at Chebyshev distance r around the centre's cell. After ring r every point
   // nearer than r cells has been seen, so the search stops once the k-th nearest seen is that near.
   // A centre outside the grid starts at the first ring that reaches it; one so far out that its
@@ -125,12 +156,11 @@ void UniformGrid::nearest(const Vec3& centre_m, std::size_t k, std::vector<GridH
     clamped = clamped || std::abs(c0[a]) >= static_cast<long>(kFarCell);
   }
   if (clamped) {
-    for (long z = 0; z < cells_[2]; ++z)
-      for (long y = 0; y < cells_[1]; ++y)
-        for (long x = 0; x < cells_[0]; ++x) scan(x, y, z, centre_m, radius_m, out);
-    first_ring = -1;  // skip the rings
+    out.clear();
+    scan_all(centre_m, radius_m, out);
+    return keep_k_nearest();
   }
-  for (long r = first_ring; r >= 0; ++r) {
+  for (long r = first_ring;; ++r) {
     long lo[3], hi[3];
     bool overlaps = true, covers_all = true;
     for (int a = 0; a < 3; ++a) {
@@ -151,9 +181,7 @@ void UniformGrid::nearest(const Vec3& centre_m, std::size_t k, std::vector<GridH
     if (covers_all || covered_m >= radius_m) break;
     if (out.size() >= k && kth_distance() <= covered_m) break;
   }
-  if (out.size() < k) return;  // every point within radius_m
-  const double bound_m = kth_distance();
-  std::erase_if(out, [&](const GridHit& h) { return h.distance_m > bound_m; });
+  keep_k_nearest();
 }
 
 }  // namespace flock::core

@@ -109,24 +109,27 @@ TEST(UniformGrid, NonFiniteAndDegenerateInput) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<Vec3> pts{Vec3(0, 0, 0), Vec3(nan, 0, 0), Vec3(1, 0, 0), Vec3(inf, 0, 0), Vec3(0, 0, 0)};
   const UniformGrid grid(pts);
-  EXPECT_EQ(grid.size(), 3u);  // the non-finite ones are left out
+  EXPECT_EQ(grid.size(), 5u);
   std::vector<GridHit> hits;
+  // The all-points definition, whatever the coordinates: the inf point is within an infinite
+  // radius (distance inf), the NaN one never.
+  const Vec3 centres[] = {Vec3::Zero(), Vec3(nan, 0, 0), Vec3(-inf, 0, 0), Vec3(1e20, 0, 0), Vec3(0, -3e16, 0),
+                          Vec3(0.5, 0, 0)};
+  for (const Vec3& c : centres)
+    for (double r : {0.0, 0.7, 2.0, 1e30, inf, nan}) {
+      grid.within(c, r, hits);
+      EXPECT_EQ(indices(hits), brute_within(pts, c, r)) << c.transpose() << " r " << r;
+      for (std::size_t k : {1u, 2u, 4u, 5u, 6u}) {
+        grid.nearest(c, k, hits, r);
+        EXPECT_EQ(indices(hits), brute_nearest(pts, c, k, r)) << c.transpose() << " r " << r << " k " << k;
+      }
+    }
   grid.within(Vec3::Zero(), inf, hits);
-  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{0, 2, 4}));
+  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{0, 2, 3, 4}));
   grid.nearest(Vec3::Zero(), 1, hits);
   EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{0, 4}));  // both at distance 0
-  grid.nearest(Vec3(nan, 0, 0), 2, hits);
-  EXPECT_TRUE(hits.empty());
-  grid.within(Vec3::Zero(), nan, hits);
-  EXPECT_TRUE(hits.empty());
   grid.nearest(Vec3::Zero(), 0, hits);
   EXPECT_TRUE(hits.empty());
-  grid.nearest(Vec3(1e9, -1e9, 0), 1, hits);  // far outside: still the nearest
-  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{2}));
-  grid.nearest(Vec3(1e300, 0, 0), 1, hits);  // beyond any cell index
-  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{2}));
-  grid.within(Vec3(-1e300, 0, 0), 1e301, hits);
-  EXPECT_EQ(indices(hits), (std::set<std::uint32_t>{0, 2, 4}));
   const UniformGrid empty(std::vector<Vec3>{});
   empty.nearest(Vec3::Zero(), 3, hits);
   EXPECT_TRUE(hits.empty());
@@ -148,6 +151,8 @@ TEST(InstantMetrics, NearestOtherAndUnsafeEqualTheAllPairsDefinition) {
       vs[i].position_m = pts[i];
     }
     if (trial == 5) vs[1].position_m = vs[0].position_m;  // two at one spot
+    if (trial == 7) vs[1].position_m.x() = std::numeric_limits<double>::quiet_NaN();
+    if (trial == 8) vs[0].position_m.y() = std::numeric_limits<double>::infinity();
     const double r_coll = 0.02 + unit(rng) * 0.2;
     // Expected: every pair.
     double d_min = std::numeric_limits<double>::infinity(), d_max = 0.0, d_sum = 0.0;

@@ -6,8 +6,9 @@
 //
 // Both queries are exact: they return the same set as a scan of every point with the same
 // distance (Vec3::norm of the difference) and the same comparison, whatever the cell size; the
-// cell size only changes how many cells are visited. Points with a non-finite coordinate are left
-// out (no finite centre is within any radius of them: their distance is inf or NaN).
+// cell size only changes how many cells are visited. Points with a non-finite coordinate are kept
+// aside and compared with every query (their distance is inf or NaN: within an infinite radius,
+// or never); a non-finite centre is compared with every point.
 //
 // The cells are a dense array over the points' bounding box, sized so there are at most about 2
 // cells per point (a requested cell that would make more is doubled until it fits), so a far
@@ -47,11 +48,13 @@ class UniformGrid {
                double radius_m = std::numeric_limits<double>::infinity()) const;
 
   double cell_size_m() const { return cell_size_m_; }
-  std::size_t size() const { return points_m_.size(); }
+  std::size_t size() const { return points_m_.size() + aside_m_.size(); }
 
  private:
   long cell_of(double x, int axis) const;
   void scan(long cx, long cy, long cz, const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const;
+  void scan_aside(const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const;
+  void scan_all(const Vec3& centre_m, double radius_m, std::vector<GridHit>& out) const;
 
   double cell_size_m_ = 1.0;
   Vec3 origin_m_ = Vec3::Zero();
@@ -59,6 +62,8 @@ class UniformGrid {
   std::vector<std::uint32_t> cell_start_;   ///< points of cell c: [cell_start_[c], cell_start_[c + 1])
   std::vector<Vec3> points_m_;              ///< sorted by cell
   std::vector<std::uint32_t> index_;        ///< the point's index in the indexed span
+  std::vector<Vec3> aside_m_;               ///< the points with a non-finite coordinate
+  std::vector<std::uint32_t> aside_index_;
 };
 
 }  // namespace flock::core
