@@ -19,6 +19,8 @@ struct InstantMetrics {
 
 /// `neighbour_ids[i]` lists the ids (not indices) of vehicle i's neighbours; vehicles with an
 /// empty list (the leader) do not enter the order mean. A zero velocity has angle 0 to anything.
+/// The nearest-other distances and unsafe pairs come from a UniformGrid (spatial_grid.hpp): the
+/// all-pairs values, in O(N).
 InstantMetrics compute_instant_metrics(std::span<const VehicleState> vehicles,
                                        std::span<const std::vector<int>> neighbour_ids,
                                        double collision_radius_m);

@@ -3,6 +3,9 @@
 // Every vehicle flies the same core::Guidance the agents and the leader fly (built by
 // common/flight_setup.hpp), so a result here is what the swarm would do with instant
 // communication, and, with mocap_noise_m, with the motion capture's noise and velocity filter.
+// A step costs O(N): each follower is handed only the states a core::UniformGrid finds among its
+// k + 1 nearest (plus the leader), which give the same selection as every state; the vehicles are
+// stepped on `threads` threads, with the same result for any number (docs/flock-experiment.md).
 
 #include "flock/common/config.hpp"
 #include "flock/common/run_recorder.hpp"
