@@ -4,7 +4,8 @@
 // leader on a long S-curve). Each size runs `--repetitions` times per thread count; the JSON
 // holds every wall time and the median real-time factor (simulated seconds per wall second,
 // flock::experiment::run from start placement to the last step, every step recorded in memory,
-// no step timing, no files). Numbers, not pass/fail: nothing here is a test.
+// no step timing, no files), with the process's CPU seconds and the load average, which tell a
+// run that had the cores from one that shared them. Numbers, not pass/fail: nothing here is a test.
 //
 //   build/bin/bench_runner_scale --out tests/bench/results/runner_scale.json
 #include "flock/common/config.hpp"
@@ -44,6 +45,13 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double load_average_1min() {
   std::ifstream in("/proc/loadavg");
   double l = -1.0;
@@ -78,16 +86,18 @@ int main(int argc, char** argv) {
     preset->scenario.vehicles = size.vehicles;
     preset->scenario.duration_s = size.simulated_s;
     for (int threads : thread_counts) {
-      flock::common::Json walls = flock::common::Json::array();
+      flock::common::Json walls = flock::common::Json::array(), cpus = flock::common::Json::array();
       std::vector<double> wall_s;
       const double load_before = load_average_1min();
       for (int r = 0; r < repetitions; ++r) {
         flock::experiment::RunOptions opt;
         opt.measure_step_time = false;
         opt.threads = threads;
+        const double cpu0 = cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         auto rec = flock::experiment::run(*preset, opt);
         const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cpus.push_back(flock::common::json_number(cpu_seconds() - cpu0, 4));
         if (!rec) {
           std::cerr << "bench_runner_scale: " << rec.error() << "\n";
           return 1;
@@ -105,10 +115,12 @@ int main(int argc, char** argv) {
       row["simulated_s"] = flock::common::json_number(size.simulated_s, 3);
       row["steps"] = std::lround(size.simulated_s / preset->mrf.period_s);
       row["wall_s"] = walls;
+      row["cpu_s"] = cpus;  // user + system of this process: below threads × wall when starved
       row["real_time_factor_median"] = flock::common::json_number(factor, 3);
       row["target_real_time_factor"] = flock::common::json_number(size.target_factor, 1);
       row["met"] = factor >= size.target_factor;
       row["load_average_1min_before"] = flock::common::json_number(load_before, 2);
+      row["load_average_1min_after"] = flock::common::json_number(load_average_1min(), 2);
       results.push_back(row);
     }
   }
