@@ -37,7 +37,7 @@ struct Size {
 constexpr Size kSizes[] = {{7, "paper-sim", 30.0, 200.0},
                            {100, "large-swarm", 10.0, 20.0},
                            {1000, "large-swarm", 5.0, 5.0},
-                           {10000, "large-swarm", 2.0, 1.0}};
+                           {10000, "large-swarm", 5.0, 1.0}};
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
