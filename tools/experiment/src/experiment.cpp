@@ -86,8 +86,12 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
   std::vector<double> step_us(n, 0.0);
   const auto rule = config::follower_guidance_params(preset);
   const auto k_nearest = static_cast<std::size_t>(std::max(rule.k_neighbours, 0));
-  std::vector<std::vector<core::GridHit>> hits_of(static_cast<std::size_t>(pool.threads()));
-  std::vector<std::vector<core::VehicleState>> candidates_of(static_cast<std::size_t>(pool.threads()));
+  // One per thread, each on its own cache lines: a query rewrites its vectors' ends every time.
+  struct alignas(64) Scratch {
+    std::vector<core::GridHit> hits;
+    std::vector<core::VehicleState> candidates;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(pool.threads()));
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -114,8 +118,7 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
     pool.for_each(n, [&](int i, int worker) {
       std::span<const core::VehicleState> others = states;
       if (i > 0 && options.neighbour_grid) {
-        auto& hits = hits_of[worker];
-        auto& candidates = candidates_of[worker];
+        auto& [hits, candidates] = scratch[static_cast<std::size_t>(worker)];
         grid.nearest(states[i].position_m, k_nearest + 1, hits, rule.sensing_radius_m);
         candidates.clear();
         candidates.push_back(states[0]);
