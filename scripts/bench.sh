@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Benchmarks (numbers, not pass/fail): one controller step for the paper's 2-D case and a 3-D
 # case, and the in-process runner's real-time factor, pinned to one core, 5 repetitions,
-# medians reported, the same steps in a portable build, then the DDS system benchmark. Writes
-# runs/bench/controller.json and controller_portable_*.json (Google Benchmark JSON) and
+# medians reported, the same steps in a portable build, the batch runner at scale, then the DDS
+# system benchmark. Writes runs/bench/controller.json and controller_portable_*.json (Google
+# Benchmark JSON), runs/bench/runner_scale.json and
 # runs/bench/system_bench.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,5 +26,8 @@ for isa in chosen default x86-64-v3 x86-64-v4; do
     --benchmark_report_aggregates_only=true --benchmark_out="runs/bench/controller_portable_$isa.json" \
     --benchmark_out_format=json
 done
-# The DDS system benchmark: 7, 20 and 50 vehicles as separate processes, 30 s each.
+# The batch runner at 7, 100, 1000 and 10 000 vehicles on 1 and 2 threads (not pinned: it
+# spreads over the cores), medians of 3 (docs/performance.md, "The batch runner at scale").
+build/bin/bench_runner_scale --repetitions 3 --out runs/bench/runner_scale.json
+# The DDS system benchmark: 7, 20, 50 and 100 vehicles as separate processes, 30 s each.
 /usr/bin/python3 tests/bench/system_bench.py build/bin --out runs/bench/system_bench.json

@@ -88,7 +88,7 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
     if secure or udp_only:
         common += ["--dds-profile", "udp_only"]
     swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
-                              "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "60",
+                              "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "120",
                               "--swarm", "bench"] + swarm_extra + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     pong = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--pong", "--swarm", "bench-ping"] + common,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -126,7 +126,11 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         if not a or not b or "flock-agent" not in a[2][0]:
             continue
         agents.append({"cpu_pct": 100.0 * (a[0] - b[0]) / window, "rss_mb": a[1] / 1024.0})
-    summary = json.load(open(os.path.join(out_dir, "summary.json")))
+    try:
+        summary = json.load(open(os.path.join(out_dir, "summary.json")))
+    except (OSError, json.JSONDecodeError) as e:
+        tail = "".join(lines)[-2000:]
+        return {"vehicles": n, "failed": f"no summary.json ({e}); flock-swarm exited {swarm.returncode}: {tail}"}
     try:
         raw = json.loads(ping_out.strip().splitlines()[-1])
     except (IndexError, json.JSONDecodeError):
@@ -186,6 +190,16 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
     }
 
 
+def write_results(path, results):
+    doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
+           "targets": {"end_to_end_us_p99_at_7": 2000, "end_to_end_p99_over_raw_rtt_p99_at_7": 3.0,
+                       "too_late_at_20": 0, "deadline_misses_at_50": 0, "agent_cpu_pct_at_7": 1.0,
+                       "rss_mb_per_agent": 40},
+           "runs": results}
+    with open(path, "w") as f:
+        json.dump(doc, f, indent=2)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bin_dir")
@@ -206,13 +220,7 @@ def main():
                          a.secure, a.udp_only)
             print(json.dumps(r), flush=True)
             results.append(r)
-    doc = {"machine": {"cpus": os.cpu_count(), "uname": " ".join(os.uname())},
-           "targets": {"end_to_end_us_p99_at_7": 2000, "end_to_end_p99_over_raw_rtt_p99_at_7": 3.0,
-                       "too_late_at_20": 0, "deadline_misses_at_50": 0, "agent_cpu_pct_at_7": 1.0,
-                       "rss_mb_per_agent": 40},
-           "runs": results}
-    with open(a.out, "w") as f:
-        json.dump(doc, f, indent=2)
+            write_results(a.out, results)  # after every size: a later failure loses nothing
     print("wrote", a.out)
 
 

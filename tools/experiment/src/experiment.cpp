@@ -1,6 +1,9 @@
 #include "flock/experiment/experiment.hpp"
 
+#include "worker_pool.hpp"
+
 #include "flock/common/flight_setup.hpp"
+#include "flock/core/spatial_grid.hpp"
 #include "flock/core/velocity_estimator.hpp"
 #include "flock/sim/vehicle_model.hpp"
 
@@ -8,20 +11,34 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
+#include <thread>
 
 namespace flock::experiment {
+namespace {
+
+// Below this many vehicles a step is cheaper than waking a second thread.
+constexpr int kParallelFrom = 16;
+
+}  // namespace
 
 std::expected<common::RunRecorder, std::string> run(const config::Preset& preset, const RunOptions& options) {
   const int n = preset.scenario.vehicles;
+  const int threads = options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  WorkerPool pool(n >= kParallelFrom ? threads : 1);
   // Every vehicle flies the guidance the agents and the leader fly (common/flight_setup.hpp).
-  std::vector<std::unique_ptr<core::Guidance>> guidance;
+  // The leader's keeps its path clock. A follower's is select_neighbours then a controller, and a
+  // controller is stateless between steps (controller.hpp: what a follower carries from one step
+  // to the next travels in its VehicleState), so the followers share one guidance per thread. Its
+  // scratch memory (MRF: about 0.14 MB) then stays in the cache instead of 10 000 copies (1.4 GB)
+  // being fetched from memory, one per step; the files are the same as with one per vehicle.
   auto leader = config::make_leader_guidance(preset);
   if (!leader) return std::unexpected(leader.error());
-  guidance.push_back(std::move(*leader));
-  for (int i = 1; i < n; ++i) {
+  std::vector<std::unique_ptr<core::Guidance>> follower_guidance;
+  for (int w = 0; w < pool.threads() && n > 1; ++w) {
     auto g = config::make_follower_guidance(preset, options.controller);
     if (!g) return std::unexpected(g.error());
-    guidance.push_back(std::move(*g));
+    follower_guidance.push_back(std::move(*g));
   }
   auto starts = config::start_positions(preset, options.seed);
   if (!starts) return std::unexpected(starts.error());
@@ -59,9 +76,22 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
                        preset.mrf.desired_distance_m(), preset.mrf.collision_radius_m};
   info.dt_s = dt * options.record_every;
   common::RunRecorder recorder(info);
+  if (!options.stream_dir.empty())
+    if (auto streaming = recorder.stream_to(options.stream_dir); !streaming) return std::unexpected(streaming.error());
   std::vector<common::RecordedVehicle> frame(n);
   std::vector<core::Vec3> commands(n);
-  for (int i = 0; i < n; ++i) guidance[i]->on_resume(states[i], 0.0);
+  (*leader)->on_resume(states[0], 0.0);
+  for (int i = 1; i < n; ++i) follower_guidance.front()->on_resume(states[i], 0.0);
+  std::vector<core::Vec3> follower_positions_m(static_cast<std::size_t>(n - 1));
+  std::vector<double> step_us(n, 0.0);
+  const auto rule = config::follower_guidance_params(preset);
+  const auto k_nearest = static_cast<std::size_t>(std::max(rule.k_neighbours, 0));
+  // One per thread, each on its own cache lines: a query rewrites its vectors' ends every time.
+  struct alignas(64) Scratch {
+    std::vector<core::GridHit> hits;
+    std::vector<core::VehicleState> candidates;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(pool.threads()));
 
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt;
@@ -74,21 +104,40 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
         states[i].velocity_mps = models[i]->velocity_mps();
       }
     }
-    for (int i = 0; i < n; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      // Every vehicle's state, its own included (guidance skips its own id).
-      core::GuidanceOutput out = guidance[i]->step(states[i], states, {}, t, dt);
-      if (i > 0 && options.measure_step_time && k % options.record_every == 0) {
-        const auto t1 = std::chrono::steady_clock::now();
-        recorder.add_step_time_us(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    // The followers' candidates come from a grid over the followers (spatial_grid.hpp): the
+    // k + 1 nearest (self included, ties included) within the sensing radius, plus the leader.
+    // select_neighbours keeps the k nearest of those, the very ones it finds among every state,
+    // so a follower's step is the one it would take over all of them. The leader's guard looks at
+    // every vehicle (one vehicle: O(N)).
+    for (int i = 1; i < n; ++i) follower_positions_m[i - 1] = states[i].position_m;
+    const core::UniformGrid grid(options.neighbour_grid ? follower_positions_m : std::vector<core::Vec3>{});
+    const bool timed = options.measure_step_time && k % options.record_every == 0;
+    // Each vehicle's step reads the states of this step and writes its own slots only, and each
+    // Guidance (and its controller's workspace) belongs to one vehicle, so the threads share
+    // nothing mutable and the result does not depend on their number.
+    pool.for_each(n, [&](int i, int worker) {
+      std::span<const core::VehicleState> others = states;
+      if (i > 0 && options.neighbour_grid) {
+        auto& [hits, candidates] = scratch[static_cast<std::size_t>(worker)];
+        grid.nearest(states[i].position_m, k_nearest + 1, hits, rule.sensing_radius_m);
+        candidates.clear();
+        candidates.push_back(states[0]);
+        for (const auto& h : hits) candidates.push_back(states[h.index + 1]);
+        others = candidates;
       }
+      const auto t0 = std::chrono::steady_clock::now();
+      core::Guidance& g = i == 0 ? **leader : *follower_guidance[static_cast<std::size_t>(worker)];
+      core::GuidanceOutput out = g.step(states[i], others, {}, t, dt);
+      if (timed) step_us[i] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       commands[i] = out.valid ? out.velocity_cmd_mps : core::Vec3::Zero();
       auto& fv = frame[i];
       fv.state = states[i];
       fv.state.last_input_mps2 = out.input_mps2;
       fv.mode = i == 0 ? "LEADER" : out.braking ? "BRAKING" : "FLOCKING";
       fv.neighbour_ids = std::move(out.neighbour_ids);
-    }
+    });
+    if (timed)
+      for (int i = 1; i < n; ++i) recorder.add_step_time_us(step_us[i]);
     if (k % options.record_every == 0) recorder.record(t, frame);
     for (int i = 0; i < n; ++i) {
       states[i].last_input_mps2 = frame[i].state.last_input_mps2;
@@ -107,8 +156,10 @@ std::expected<common::RunRecorder, std::string> run(const config::Preset& preset
         estimators[i].update(fix_t, fix);
       }
     }
-    if (t + dt > now)
-      for (auto& m : models) m->advance(now, t + dt - now);
+    if (t + dt > now) {
+      // Each model owns its state and its noise generator.
+      pool.for_each(n, [&](int i, int) { models[i]->advance(now, t + dt - now); });
+    }
   }
   return recorder;
 }
