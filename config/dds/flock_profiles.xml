@@ -174,6 +174,9 @@
     <data_writer profile_name="pose_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -184,6 +187,9 @@
     <data_reader profile_name="pose_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -195,6 +201,9 @@
     <data_writer profile_name="state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -210,6 +219,9 @@
     <data_reader profile_name="state_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -225,6 +237,9 @@
     <data_writer profile_name="velocity_command_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -235,6 +250,9 @@
     <data_reader profile_name="velocity_command_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -250,6 +268,9 @@
       </times>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>256</max_instances><max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -260,6 +281,9 @@
     <data_reader profile_name="mission_command_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>256</max_instances><max_samples_per_instance>4</max_samples_per_instance><allocated_samples>64</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -292,6 +316,9 @@
     <data_writer profile_name="vehicle_status_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -302,6 +329,9 @@
     <data_reader profile_name="vehicle_status_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -18,6 +18,7 @@ set(FLOCK_DDS_IT_TESTS
   swarm_killed:90
   swarm_interrupted:90
   unseen_airframe:180
+  swarm_beyond_ten:120
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})
