@@ -174,7 +174,7 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         "raw_dds_one_way_us_p50": raw.get("one_way_us_p50"),
         "hops": hops,
         "end_to_end_us_p99_over_raw_rtt_p99": (hops["pose_to_command_us"].get("p99") / raw["rtt_us_p99"])
-        if hops["pose_to_command_us"].get("p99") and raw.get("rtt_us_p99") else None,
+        if hops["pose_to_command_us"].get("p99") and (raw.get("rtt_us_p99") or 0) > 0 else None,
         "discovery_s": summary.get("discovery_s"),
         "deadline_misses": summary.get("deadline_misses"),
         "samples_rejected": summary.get("samples_rejected"),

@@ -8,24 +8,25 @@
 // --ros2-names the renamed types have no TypeObject and the filter falls back to the plain topic.
 #include "flock/common/dds/cli.hpp"
 #include "flock/common/app/clock.hpp"
+#include "flock/common/app/latency_histogram.hpp"
 #include "flock/common/dds/participant.hpp"
 #include "flock/common/app/run_shell.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <flock/msg/flock_msgsTypeObject.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 namespace {
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+/// A figure for the JSON line: null when not measured (no sample came back).
+std::string json_number(double v) { return std::isnan(v) ? "null" : fmt::format("{:.1f}", v); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,13 +73,13 @@ int main(int argc, char** argv) {
   }
 
   std::mutex m;
-  std::vector<double> rtt_us;
+  flock::app::LatencyHistogram rtt_us;
   flock::dds::ReaderCallbacks<flock::msg::VelocityCommand> cb;
   cb.on_sample = [&](const flock::msg::VelocityCommand& c, const auto&) {
     if (c.id() != id || c.mode() != flock::msg::MODE_WAITING) return;
     const double us = static_cast<double>(flock::app::wall_now_ns() - c.pose_stamp_ns()) * 1e-3;
     std::lock_guard lock(m);
-    rtt_us.push_back(us);
+    rtt_us.add(us);
   };
   flock::dds::EndpointOptions eo;
   eo.content_filter = filter;
@@ -101,7 +102,8 @@ int main(int argc, char** argv) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::lock_guard lock(m);
-  std::printf("{\"sent\": %ld, \"received\": %zu, \"rtt_us_p50\": %.1f, \"rtt_us_p99\": %.1f, \"one_way_us_p50\": %.1f}\n",
-              sent, rtt_us.size(), pct(rtt_us, 0.5), pct(rtt_us, 0.99), pct(rtt_us, 0.5) / 2);
+  std::printf("{\"sent\": %ld, \"received\": %llu, \"rtt_us_p50\": %s, \"rtt_us_p99\": %s, \"one_way_us_p50\": %s}\n",
+              sent, static_cast<unsigned long long>(rtt_us.count()), json_number(rtt_us.percentile(0.5)).c_str(),
+              json_number(rtt_us.percentile(0.99)).c_str(), json_number(rtt_us.percentile(0.5) / 2).c_str());
   return 0;
 }
