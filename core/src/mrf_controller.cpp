@@ -4,6 +4,7 @@
 
 #include "flock/core/candidates.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -41,8 +42,15 @@ const flock_mrf_isa::Ops* find(std::string_view isa) {
 /// FLOCK_MRF_ISA if it names a level this CPU runs, else the best one; chosen once per process.
 const flock_mrf_isa::Ops& chosen() {
   static const flock_mrf_isa::Ops* ops = [] {
-    if (const char* env = std::getenv("FLOCK_MRF_ISA"); env != nullptr && *env != '\0')
+    if (const char* env = std::getenv("FLOCK_MRF_ISA"); env != nullptr && *env != '\0') {
       if (const auto* named = find(env)) return named;
+      std::string known;
+      for (const auto& v : variants())
+        if (v.runs_here()) known += std::string(known.empty() ? "" : ", ") + v.ops().name;
+      // core has no logger: one line on stderr, once per process, naming the bad value.
+      std::fprintf(stderr, "FLOCK_MRF_ISA=%s is not a level this CPU runs (%s): using the best one\n", env,
+                   known.c_str());
+    }
     for (const auto& v : variants())
       if (v.runs_here()) return &v.ops();
     return &flock_mrf_isa::ops_default();
