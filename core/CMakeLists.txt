@@ -32,7 +32,11 @@ set_target_properties(flock_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # check_isa_symbols.cmake fails the build if a variant defines any other shareable symbol.
 target_compile_definitions(flock_core PRIVATE FLOCK_MRF_OPS=ops_default FLOCK_MRF_ISA_NAME="default")
 option(FLOCK_ISA_VARIANTS "Portable x86-64 builds: also compile the MRF step for x86-64-v3 and v4" ON)
-if(FLOCK_ISA_VARIANTS AND NOT FLOCK_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$"
+# Not in a Debug build: at -O0 the std:: templates the step calls (std::min, std::abs, ...) are
+# emitted out of line in each variant, where the linker could hand the AVX-512 copy to the default
+# path (check_isa_symbols.cmake refuses such a build); speed does not matter there anyway.
+if(FLOCK_ISA_VARIANTS AND NOT FLOCK_NATIVE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug"
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$"
    AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
   foreach(level 3 4)
     set(variant flock_core_mrf_x86_64_v${level})
