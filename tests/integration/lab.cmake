@@ -1,6 +1,6 @@
 # Virtual-lab integration tests: flock-sim --emulate-lab with both bridge executables, the leader
 # and the agents as real processes on loopback (UDP on 127.0.0.0/8, DDS on its own domain per
-# test: 131..136, 109). They load the CPU, so they run serially. Each asserts on the files written.
+# test: 131..137, 109, 128). They load the CPU, so they run serially. Each asserts on the files written.
 # A timeout is a safety net above the sum of the bounded waits inside the test, so a slow stage
 # fails with its own message instead of a bare timeout.
 # Included from tests/integration/CMakeLists.txt (DDS builds only).
@@ -28,6 +28,13 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
       set_tests_properties(${name} PROPERTIES LABELS "integration;lab" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
     endif()
   endforeach()
+  # Issue 12 against emulated Tellos: a secure lab and its intruders (docs/security.md). A lost
+  # secure handshake gets one more attempt (retry_once.sh), and a second one shows as skipped.
+  add_test(NAME lab_security_intruders
+    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/security/retry_once.sh ${FLOCK_LAB_IT_DIR}/lab_security_intruders.sh
+            $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/lab_security_intruders 137)
+  set_tests_properties(lab_security_intruders PROPERTIES LABELS "integration;lab;security" RUN_SERIAL TRUE
+                       TIMEOUT 240 SKIP_RETURN_CODE 77)
 endif()
 # The virtual lab refuses addresses outside 127.0.0.0/8 before it opens a socket, so it can never
 # answer on a real lab network (the brief: loopback only).

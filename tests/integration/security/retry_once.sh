@@ -3,13 +3,14 @@
 # Fast DDS 2.9 lost the last message of a DDS-Security handshake on a loaded host and never
 # retried it, so a pair of processes never saw each other (docs/security.md, "Limits"). Any other
 # failure is final. The first attempt's folder is kept as WORK.attempt1.
+# Usage: retry_once.sh TEST_SCRIPT BIN_DIR WORK_DIR [MORE ARGS...] (passed on to the test).
 set -uo pipefail
 test_script="$1"
 work="$3"
-bash "$test_script" "$2" "$work"
+bash "$test_script" "${@:2}"
 rc=$?
 [ "$rc" -eq 77 ] || exit "$rc"
 echo "retry_once: attempt 1 of $(basename "$test_script") could not judge the swarm (a lost handshake): attempt 2"
 rm -rf "$work.attempt1"
 mv "$work" "$work.attempt1" 2>/dev/null || true
-bash "$test_script" "$2" "$work"
+bash "$test_script" "${@:2}"
