@@ -5,12 +5,18 @@
 #   host 1: flock-sim, flock-leader, agent 2, the monitor (flock-swarm --attach)
 #   host 2: agents 3, 4          host 3: agents 5, 6
 # MODE multicast: SPDP multicast discovery; MODE discovery-server: a Fast DDS Discovery Server
-# (`fastdds discovery`, i.e. fast-discovery-server from fastdds-tools) on host 1.
+# (`fastdds discovery`, i.e. fast-discovery-server from fastdds-tools) on host 1; MODE secure:
+# multicast discovery with DDS-Security (every process its own enclave of one keystore,
+# docs/security.md) and a fourth host on the same bridge, an intruder without a certificate: it
+# reads no state, and its HOLD and e-stop change nothing, while the swarm's operator certificate
+# on that same host reads every vehicle (so the intruder's network does reach the swarm). A lost
+# secure handshake (Fast DDS 2.9, docs/security.md "Limits") that keeps the swarm from forming
+# exits 77 (retry_once.sh runs it once more).
 # After the swarm flies, host 3's link is cut: its agents lose their poses, hover and land, while
 # the others keep flocking safely. Needs root; exits 77 (skipped) otherwise. The namespaces are
 # always deleted (trap).
 set -euo pipefail
-MODE="${1:?usage: $0 multicast|discovery-server BIN_DIR WORK_DIR}"
+MODE="${1:?usage: $0 multicast|discovery-server|secure BIN_DIR WORK_DIR}"
 BIN="${2:?}"
 WORK="${3:?}"
 SRC="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -20,6 +26,7 @@ command -v ip > /dev/null || { echo "no iproute2: skipped"; exit 77; }
 TAG="fm$$"
 BR="${TAG}-br"
 HOSTS=("${TAG}-h1" "${TAG}-h2" "${TAG}-h3")
+[ "$MODE" != secure ] || HOSTS+=("${TAG}-h4")  # the intruder
 PIDS=()
 ns_pids() { for ns in "${HOSTS[@]}" "$BR"; do ip netns pids "$ns" 2> /dev/null || true; done; }
 cleanup() {
@@ -59,7 +66,7 @@ ip netns add "$BR"
 ip -n "$BR" link add br0 type bridge
 ip -n "$BR" link set br0 up
 ip -n "$BR" link set lo up
-for i in 1 2 3; do
+for i in $(seq 1 ${#HOSTS[@]}); do
   ns="${HOSTS[$((i - 1))]}"
   ip netns add "$ns"
   ip link add "${TAG}h$i" type veth peer name "${TAG}b$i"
@@ -86,30 +93,68 @@ if [ "$MODE" = "discovery-server" ]; then
   PIDS+=($!)
   wait_until 10 "the discovery server listens on UDP port 11811 in host 1" \
     sh -c "ip netns exec '${HOSTS[0]}' ss -Hlun | grep -q ':11811 '"
+elif [ "$MODE" = secure ]; then
+  KS="$WORK/keystore"
+  ks() { bash "$SRC/scripts/keystore.sh" "$@" > /dev/null; }
+  ks create "$KS"
+  ks enclave "$KS" sim sim
+  ks enclave "$KS" leader leader --id 1
+  for id in 2 3 4 5 6; do ks enclave "$KS" "agent-$id" agent --id "$id"; done
+  ks enclave "$KS" monitor operator
 elif [ "$MODE" != "multicast" ]; then
-  fail "MODE is multicast or discovery-server"
+  fail "MODE is multicast, discovery-server or secure"
 fi
 COMMON=(--domain $((120 + ${FLOCK_TEST_DOMAIN_SHIFT:-0})) --swarm multihost --dds-profile "$PROFILE" --dds-profiles-file "$PROFILES" --preset paper-tuned --log-level info)
 on() { local h=$1; shift; exec ip netns exec "${HOSTS[$((h - 1))]}" "$@"; }
+# enclave NAME: with MODE secure, the flags of NAME's enclave (and nothing without its enclave).
+enclave() { [ "$MODE" != secure ] || echo --security "$KS/enclaves/$1" --require-security; }
 start() {  # start HOST NAME CMD...
   local h=$1 name=$2; shift 2
-  ( on "$h" "$@" "${COMMON[@]}" > "$WORK/run/logs/$name.log" 2>&1 ) &
+  # shellcheck disable=SC2046
+  ( on "$h" "$@" "${COMMON[@]}" $(enclave "$name") > "$WORK/run/logs/$name.log" 2>&1 ) &
   PIDS+=($!)
+  # Secure participants start 1 s apart, as flock-swarm --secure starts them (fewer handshakes at once).
+  [ "$MODE" != secure ] || sleep 1
 }
 start 1 sim "$BIN/flock-sim" --vehicles 6 --status-file "$WORK/run/status/sim.json"
 start 1 leader "$BIN/flock-leader" --status-file "$WORK/run/status/leader.json"
 start 1 agent-2 "$BIN/flock-agent" --id 2 --status-file "$WORK/run/status/agent-2.json"
 for id in 3 4; do start 2 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
 for id in 5 6; do start 3 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
+# shellcheck disable=SC2046
 ( on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 20 --out "$WORK/run" --no-plot \
-  "${COMMON[@]}" > "$WORK/swarm.out" 2>&1 ) &
+  "${COMMON[@]}" $(enclave monitor) > "$WORK/swarm.out" 2>&1 ) &
 MON=$!
 PIDS+=($MON)
 wait_until 40 "the monitor saw every vehicle and sent START" grep -q "START" "$WORK/swarm.out"
-grep -q "6 vehicles up" "$WORK/swarm.out" || fail "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
+# known_limit: with security, a swarm that never came together is the lost handshake of
+# docs/security.md, not what this test is about: say so and exit 77.
+known_limit() {
+  [ "$MODE" = secure ] || fail "$1"
+  echo "KNOWN LIMIT: $1 (a lost DDS-Security handshake, Fast DDS 2.9): checks not run"
+  exit 77
+}
+grep -q "6 vehicles up" "$WORK/swarm.out" || known_limit "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
 # The cut must meet a flocking swarm (every agent and the leader FLOCKING) 25 s into the mission
 # (the monitor's progress line t=25.0 s): the flock has formed and travels.
-wait_until 20 "every vehicle flocks" flocking leader agent-2 agent-3 agent-4 agent-5 agent-6
+( wait_until 20 "every vehicle flocks" flocking leader agent-2 agent-3 agent-4 agent-5 agent-6 ) || known_limit "not every vehicle flocks"
+if [ "$MODE" = secure ]; then
+  # The intruder on host 4: same bridge, domain, swarm and profile, no certificate.
+  intruder() { ip netns exec "${HOSTS[3]}" timeout -k 5 30 "$BIN/flock-ctl" "$@" "${COMMON[@]}"; }
+  states() { grep -c "^state id" "$1" || true; }
+  intruder echo state --duration 4 > "$WORK/intruder-echo.txt" 2>&1 || true
+  [ "$(states "$WORK/intruder-echo.txt")" -eq 0 ] || fail "the intruder host read $(states "$WORK/intruder-echo.txt") states"
+  echo "ok:   the intruder host without a certificate read 0 states"
+  intruder hold --wait-s 2 --result-wait-s 2 > "$WORK/intruder-hold.txt" 2>&1 || true
+  intruder estop --wait-s 2 --result-wait-s 2 > "$WORK/intruder-estop.txt" 2>&1 || true
+  # Positive control: the operator certificate on the same host reads the swarm.
+  intruder echo state --count 20 --duration 10 --security "$KS/enclaves/monitor" > "$WORK/operator-echo.txt" 2>&1 || true
+  [ "$(states "$WORK/operator-echo.txt")" -ge 20 ] \
+    || fail "the swarm's operator certificate on host 4 read $(states "$WORK/operator-echo.txt") states: the intruder check proves nothing"
+  echo "ok:   the operator certificate on the intruder's host reads the states ($(states "$WORK/operator-echo.txt"))"
+  flocking leader agent-2 agent-3 agent-4 agent-5 agent-6 || fail "the intruder's HOLD or e-stop reached a vehicle"
+  echo "ok:   the intruder's HOLD and e-stop changed nothing: every vehicle still flocks"
+fi
 mission_t() { awk -v t="$1" '/^t= *[0-9.]+ s/ { sub(/^t= */, ""); if ($1 + 0 >= t) ok = 1 } END { exit !ok }' "$WORK/swarm.out"; }
 wait_until 40 "the mission reached t = 25 s" mission_t 25
 echo "cutting host 3's link"

@@ -3,10 +3,11 @@
 # Fast DDS 2.9 lost the last message of a DDS-Security handshake on a loaded host and never
 # retried it, so a pair of processes never saw each other (docs/security.md, "Limits"). Any other
 # failure is final. The first attempt's folder is kept as WORK.attempt1.
-# Usage: retry_once.sh TEST_SCRIPT BIN_DIR WORK_DIR [MORE ARGS...] (passed on to the test).
+# Usage: retry_once.sh TEST_SCRIPT ARGS... (passed on to the test; its WORK_DIR is ARGS' 2nd, or
+# $RETRY_WORK_DIR).
 set -uo pipefail
 test_script="$1"
-work="$3"
+work="${RETRY_WORK_DIR:-$3}"  # the test's WORK_DIR (RETRY_WORK_DIR where it is not the 2nd argument)
 bash "$test_script" "${@:2}"
 rc=$?
 [ "$rc" -eq 77 ] || exit "$rc"
