@@ -1,5 +1,6 @@
 #include "flock/core/velocity_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +18,12 @@ Cov predict_cov(const Cov& c, double dt, double q) {
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
+/// The NIS of a 3-axis innovation when the model holds (chi-square, 3 degrees of freedom).
+constexpr double kExpectedNis = 3.0;
+/// One innovation moves the long-run level by at most this many times the level: a manoeuvre or
+/// an outlier must not teach the filter that the camera is noisy.
+constexpr double kNisLevelClip = 10.0;
+
 }  // namespace
 
 std::expected<void, ParamError> validate(const VelocityEstimatorParams& p) {
@@ -28,6 +35,14 @@ std::expected<void, ParamError> validate(const VelocityEstimatorParams& p) {
   if (!positive_finite(p.max_speed_mps)) return bad("max_speed_mps", p.max_speed_mps);
   if (!positive_finite(p.reinit_after_s)) return bad("reinit_after_s", p.reinit_after_s);
   if (!positive_finite(p.initial_speed_sd_mps)) return bad("initial_speed_sd_mps", p.initial_speed_sd_mps);
+  if (!std::isfinite(p.manoeuvre_nis_ratio) || p.manoeuvre_nis_ratio < 0.0 ||
+      (p.manoeuvre_nis_ratio > 0.0 && p.manoeuvre_nis_ratio <= 1.0)) {
+    return std::unexpected(ParamError{"manoeuvre_nis_ratio", "must be 0 (off) or finite and > 1, got " +
+                                                                 std::to_string(p.manoeuvre_nis_ratio)});
+  }
+  if (!positive_finite(p.manoeuvre_psd_m2ps3)) return bad("manoeuvre_psd_m2ps3", p.manoeuvre_psd_m2ps3);
+  if (!positive_finite(p.manoeuvre_window_s)) return bad("manoeuvre_window_s", p.manoeuvre_window_s);
+  if (!positive_finite(p.noise_window_s)) return bad("noise_window_s", p.noise_window_s);
   return {};
 }
 
@@ -55,6 +70,8 @@ VelocityEstimator::VelocityEstimator(const VelocityEstimatorParams& params) : pa
 
 void VelocityEstimator::reset() {
   last_stamp_s_.reset();
+  nis_level_ = kExpectedNis;
+  manoeuvre_updates_ = 0;
   position_m_.setZero();
   velocity_mps_.setZero();
 }
@@ -65,6 +82,7 @@ void VelocityEstimator::start(double stamp_s, const Vec3& position_m) {
   p_xx_ = params_.position_noise_m * params_.position_noise_m;
   p_xv_ = 0.0;
   p_vv_ = params_.initial_speed_sd_mps * params_.initial_speed_sd_mps;
+  nis_short_ = 0.0;
   last_stamp_s_ = stamp_s;
 }
 
@@ -84,12 +102,26 @@ bool VelocityEstimator::update(double stamp_s, const Vec3& position_m) {
   }
   const double dt = stamp_s - *last_stamp_s_;
   const double r = params_.position_noise_m * params_.position_noise_m;
-  const Cov c = predict_cov(Cov{p_xx_, p_xv_, p_vv_}, dt, params_.acceleration_psd_m2ps3);
+  const Cov previous{p_xx_, p_xv_, p_vv_};
+  Cov c = predict_cov(previous, dt, params_.acceleration_psd_m2ps3);
+  const Vec3 predicted = position_m_ + velocity_mps_ * dt;
+  const Vec3 innovation = position_m - predicted;
+  if (params_.manoeuvre_nis_ratio > 0.0) {
+    const double nis = innovation.squaredNorm() / (c.xx + r);
+    const double short_keep = std::exp(-dt / params_.manoeuvre_window_s);
+    nis_short_ = short_keep * nis_short_ + (1.0 - short_keep) * nis;
+    const double level = std::max(kExpectedNis, nis_level_);
+    if (nis_short_ > params_.manoeuvre_nis_ratio * level &&
+        params_.manoeuvre_psd_m2ps3 > params_.acceleration_psd_m2ps3) {
+      c = predict_cov(previous, dt, params_.manoeuvre_psd_m2ps3);
+      ++manoeuvre_updates_;
+    }
+    const double level_keep = std::exp(-dt / params_.noise_window_s);
+    nis_level_ = level_keep * nis_level_ + (1.0 - level_keep) * std::min(nis, kNisLevelClip * level);
+  }
   const double s = c.xx + r;
   const double kx = c.xx / s;
   const double kv = c.xv / s;
-  const Vec3 predicted = position_m_ + velocity_mps_ * dt;
-  const Vec3 innovation = position_m - predicted;
   position_m_ = predicted + kx * innovation;
   velocity_mps_ += kv * innovation;
   p_xx_ = (1.0 - kx) * c.xx;

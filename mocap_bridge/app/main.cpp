@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   app.add_option("--acceleration-psd", t.estimator.acceleration_psd_m2ps3,
                  "Velocity filter's process noise (white acceleration, m^2/s^3): lower is smoother and lags more")
       ->capture_default_str()->check(flock::app::finite_in(1e-6, 10.0));
+  app.add_option("--manoeuvre-nis-ratio", t.estimator.manoeuvre_nis_ratio,
+                 "Velocity filter: innovations this many times their long-run level are a manoeuvre, "
+                 "followed with faster gains (0: off, fixed gains; else > 1)")
+      ->capture_default_str()->check(flock::app::finite_in(0.0, 100.0));
   app.add_option("--max-body-speed-mps", t.estimator.max_speed_mps,
                  "Velocity estimates are clamped to this; the jump gate allows this speed")
       ->capture_default_str()->check(flock::app::finite_in(0.1, 50.0));

@@ -39,6 +39,15 @@ std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::cr
                    "jump gate {} m, frozen after {} s, new track after {} s",
                    t.estimator.position_noise_m, g.alpha, g.beta, self->options_.mocap_rate_hz, t.estimator.max_speed_mps,
                    t.jump_gate_m, t.frozen_body_s, t.estimator.reinit_after_s);
+  if (t.estimator.manoeuvre_nis_ratio > 0.0) {
+    core::VelocityEstimatorParams fast = t.estimator;
+    fast.acceleration_psd_m2ps3 = t.estimator.manoeuvre_psd_m2ps3;
+    const auto m = core::steady_state_gains(fast, self->options_.mocap_rate_hz);
+    self->log_->info("velocity filter: manoeuvres (innovations {}x their long-run level) get alpha {:.3f} beta {:.4f}",
+                     t.estimator.manoeuvre_nis_ratio, m.alpha, m.beta);
+  } else {
+    self->log_->info("velocity filter: manoeuvre detection off (fixed gains)");
+  }
   return self;
 }
 
