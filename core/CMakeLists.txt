@@ -17,6 +17,7 @@ add_library(flock_core STATIC
   src/jog.cpp
   src/guidance.cpp
   src/spatial_grid.cpp
+  src/spatial_cells.cpp
   src/vehicle_params.cpp
 )
 add_library(flock::core ALIAS flock_core)

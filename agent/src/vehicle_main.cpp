@@ -2,6 +2,7 @@
 
 #include "flock/agent/vehicle_node.hpp"
 #include "flock/common/dds/cli.hpp"
+#include "flock/common/dds/spatial.hpp"
 #include "flock/common/exit_code.hpp"
 
 #include <flock/common/flight_setup.hpp>
@@ -42,6 +43,10 @@ int vehicle_main(int argc, char** argv, core::Role role) {
   auto log = app::make_logger(std::string(node_name(role)) + "." + std::to_string(options.id));
   auto preset = dds::load_preset(common);
   if (!preset) return log->error("{}", preset.error().message), to_int(ExitCode::kBadInput);
+  // Spatial partitions: what a vehicle reads is certain only within the guaranteed radius, so its
+  // sensing radius is capped there (dds/spatial.hpp; docs/swarm.md "Spatial partitions").
+  preset->mrf.sensing_radius_m =
+      dds::capped_sensing_radius_m(preset->cells, participant->naming(), preset->mrf.sensing_radius_m);
   auto guidance = leader ? config::make_leader_guidance(*preset) : config::make_follower_guidance(*preset, controller);
   if (!guidance) return log->error("{}", guidance.error()), to_int(ExitCode::kBadInput);
   auto node = VehicleNode::create(*participant, *preset, options, std::move(*guidance));

@@ -34,7 +34,8 @@ VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, s
       machine_(preset.failsafe, role_ == core::Role::kFollower),
       state_loss_(preset.failsafe.link_window_s),
       dt_s_(preset.mrf.period_s),
-      obstacle_range_m_(preset.mrf.desired_distance_m()) {}
+      obstacle_range_m_(preset.mrf.desired_distance_m()),
+      sensing_radius_m_(preset.mrf.sensing_radius_m) {}
 
 VehicleNode::~VehicleNode() { participant_.reset(); }
 
@@ -59,32 +60,58 @@ std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOp
   if (!participant) return std::unexpected(participant.error());
   participant_ = std::move(*participant);
   const double deadline_s = 3.0 * dt_s_;
+  const dds::Naming naming = participant_->options().naming();
+  spatial_ = dds::spatial_partitions_on(preset_.cells, naming);
+  log_->debug("{}", dds::describe_spatial(preset_.cells, naming));
+  if (spatial_) {
+    // The swarm's partition until the first own pose says which cell this vehicle is in.
+    auto sub = participant_->make_subscriber({dds::dds_partition(naming)});
+    if (!sub) return std::unexpected(sub.error());
+    neighbour_subscriber_ = *sub;
+  }
 
   dds::ReaderCallbacks<msg::UavState> state_cb;
   state_cb.on_sample = [this](const msg::UavState& s, const fdds::SampleInfo& i) { on_state(s, i); };
   state_cb.on_liveliness_changed = [this](const auto& s) { on_state_liveliness(s); };
-  state_cb.on_deadline_missed = [this](const auto& s) { on_deadline_missed("state", s.total_count_change); };
+  state_cb.on_deadline_missed = [this](const auto& s) {
+    {
+      std::lock_guard lock(mutex_);
+      if (spatial_ && !state_instance_id_.contains(s.last_instance_handle)) return;  // a forgotten vehicle's
+    }
+    on_deadline_missed("state", s.total_count_change);
+  };
   state_cb.on_rejected = [this](std::uint32_t id, const dds::Rejection& r) { rejects_.reject("state", id, r); };
-  if (auto r = participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s)); !r) {
+  state_cb.on_matched = [this](const auto& s) {
+    if (s.current_count_change < 0) on_writer_unmatched(true, s.last_publication_handle);
+  };
+  if (auto r = participant_->make_reader<msg::UavState>(state_cb, dds::with_deadline(deadline_s), neighbour_subscriber_);
+      !r) {
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MocapPose> pose_cb;
   pose_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info); };
   pose_cb.on_deadline_missed = [this](const auto& s) { on_pose_deadline_missed(s); };
+  pose_cb.on_matched = [this](const auto& s) {
+    if (s.current_count_change < 0) on_writer_unmatched(false, s.last_publication_handle);
+  };
   // No DDS content filter ("id = N") on purpose: Fast DDS 2.9's SQL filter crashed the pose writers
   // (flock-mocap-bridge under ASan in DDSFilterExpression::evaluate; flock-sim once in release
   // while a filtered reader's participant was being removed; cf. eProsima/Fast-DDS#4878). The pose
   // of another id is dropped in on_pose instead.
-  if (auto r = participant_->make_reader<msg::MocapPose>(pose_cb, dds::with_deadline(deadline_s)); !r) {
+  if (auto r = participant_->make_reader<msg::MocapPose>(pose_cb, dds::with_deadline(deadline_s), neighbour_subscriber_);
+      !r) {
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
   mission_cb.on_sample = [this](const msg::MissionCommand& m, const auto& i) { on_mission(m, i); };
   if (auto r = participant_->make_reader<msg::MissionCommand>(mission_cb); !r) return std::unexpected(r.error());
 
-  auto sw = participant_->make_writer<msg::UavState>(dds::with_deadline(deadline_s));
+  // The leader's state also goes to "<swarm>.leader", which every vehicle reads wherever it is.
+  std::vector<std::string> fixed;
+  if (spatial_ && role_ == core::Role::kLeader) fixed.push_back(dds::leader_partition(naming));
+  auto sw = dds::CellWriter<msg::UavState>::create(*participant_, preset_.cells, dds::with_deadline(deadline_s), fixed);
   if (!sw) return std::unexpected(sw.error());
-  state_writer_ = *sw;
+  state_writer_.emplace(std::move(*sw));
   auto cw = participant_->make_writer<msg::VelocityCommand>(dds::with_deadline(deadline_s));
   if (!cw) return std::unexpected(cw.error());
   command_writer_ = *cw;
@@ -120,13 +147,79 @@ void VehicleNode::on_pose_deadline_missed(const eprosima::fastdds::dds::Requeste
   on_deadline_missed("pose", s.total_count_change);
 }
 
+void VehicleNode::on_writer_unmatched(bool state, const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  std::lock_guard lock(mutex_);
+  if (!spatial_ || !pose_) return;  // before the first own pose every vehicle is read: a writer gone is gone
+  const core::Vec3 self = dds::to_vec(pose_->position_enu_m());
+  const double radius_m = preset_.cells.guaranteed_radius_m();
+  const auto beyond = [&](const core::Vec3& p) { return std::hypot(p.x() - self.x(), p.y() - self.y()) > radius_m; };
+  if (state) {
+    for (auto it = others_.begin(); it != others_.end();) {
+      const core::Vec3 at = dds::to_vec(it->second.state.position_enu_m());
+      if (it->second.writer != writer || !beyond(at)) {
+        ++it;
+        continue;
+      }
+      const std::uint32_t id = it->first;
+      log_->debug("vehicle {} left the block ({:.1f} m away): forgotten", id, std::hypot(at.x() - self.x(), at.y() - self.y()));
+      state_loss_.forget(id);
+      std::erase_if(state_instance_id_, [id](const auto& e) { return e.second == id; });
+      it = others_.erase(it);
+      ++neighbours_forgotten_;
+    }
+    return;
+  }
+  for (auto it = other_pose_writer_.begin(); it != other_pose_writer_.end();) {
+    const auto pose = other_pose_m_.find(it->first);
+    if (it->second != writer || (pose != other_pose_m_.end() && !beyond(pose->second))) {
+      ++it;
+      continue;
+    }
+    if (pose != other_pose_m_.end()) other_pose_m_.erase(pose);
+    it = other_pose_writer_.erase(it);
+  }
+}
+
+void VehicleNode::apply_cell_change() {
+  std::optional<core::Cell> target;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spatial_ || !cell_ || cell_ == applied_cell_) return;
+    target = cell_;
+  }
+  // Outside the lock: moving the subscriber may unmatch writers, whose callbacks take it.
+  const dds::Naming naming = participant_->options().naming();
+  auto sub = neighbour_subscriber_->set_partitions(dds::block_partitions(naming, *target));
+  auto pub = sub ? state_writer_->set_cell(*target) : std::expected<bool, dds::DdsError>(std::unexpected(sub.error()));
+  std::lock_guard lock(mutex_);
+  cell_move_failed_ = !pub;
+  if (!pub) {
+    if (warn_limit_.allow("cell")) log_->warn("cannot move to cell ({}, {}): {}", target->ix, target->iy, pub.error().message);
+    return;
+  }
+  if (applied_cell_) {
+    ++cell_changes_;
+    log_->debug("cell ({}, {}) -> ({}, {}): reading {}", applied_cell_->ix, applied_cell_->iy, target->ix, target->iy,
+                dds::cell_partition(naming, *target));
+  } else {
+    log_->debug("first cell ({}, {}): reading its 3 x 3 block and the leader", target->ix, target->iy);
+  }
+  applied_cell_ = target;
+}
+
 void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
+  {
+    std::lock_guard lock(mutex_);
+    ++pose_rx_;
+    pose_rx_bytes_ += msg::MocapPose::getCdrSerializedSize(p) + 4;  // + the CDR encapsulation header
+  }
   if (p.id() != static_cast<std::uint32_t>(options_.id)) {
     // Another vehicle's pose: kept only as where its airframe is, should its state stop. A bad
     // one is dropped here and counted by that vehicle's own agent.
     if (dds::validate(p, limits_) || !p.tracking_valid()) return;
     std::lock_guard lock(mutex_);
     other_pose_m_[p.id()] = dds::to_vec(p.position_enu_m());
+    other_pose_writer_[p.id()] = info.publication_handle;
     return;
   }
   {
@@ -143,9 +236,17 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
   }
   std::optional<Outgoing> out;
   bool stepped = false;
+  bool cell_changed = false;
   {
     std::lock_guard lock(mutex_);
     const core::Vec3 pos = dds::to_vec(p.position_enu_m());
+    if (spatial_) {
+      if (auto next = core::next_cell(cell_, pos.x(), pos.y(), preset_.cells); next && next != cell_) {
+        cell_ = next;
+        cell_move_failed_ = false;  // a new cell: try again
+      }
+      cell_changed = cell_ != applied_cell_;
+    }
     const double stamp_s = static_cast<double>(p.stamp_ns()) * 1e-9;
     if (p.velocity_valid()) {
       velocity_est_mps_ = dds::to_vec(p.velocity_enu_mps());
@@ -167,10 +268,9 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
       stepped = true;
     }
   }
-  if (stepped) {
-    publish(std::move(out));
-  } else if (auto* w = wake_.load()) {
-    w->notify();
+  if (stepped) publish(std::move(out));
+  if (!stepped || cell_changed) {
+    if (auto* w = wake_.load()) w->notify();  // the loop steps, or moves this vehicle's partitions
   }
 }
 
@@ -185,6 +285,11 @@ std::optional<VehicleNode::Outgoing> VehicleNode::cycle_locked(double now_s, boo
 }
 
 void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info) {
+  {
+    std::lock_guard lock(mutex_);
+    ++state_rx_;
+    state_rx_bytes_ += msg::UavState::getCdrSerializedSize(s) + 4;  // + the CDR encapsulation header
+  }
   if (auto bad = dds::validate(s, limits_)) {
     rejects_.reject("state", s.id(), *bad);
     return;
@@ -192,7 +297,7 @@ void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info)
   const double now = mono_now_s();
   std::lock_guard lock(mutex_);
   if (s.id() == static_cast<std::uint32_t>(options_.id)) {
-    if (state_writer_ && info.publication_handle == state_writer_.handle()) return;
+    if (state_writer_ && info.publication_handle == state_writer_->writer().handle()) return;
     const bool silent_before = !commanding_locked(now);
     duplicate_rx_s_ = now;
     if (!duplicate_seen_) duplicate_seen_ = s.id();
@@ -223,6 +328,7 @@ void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info)
     others_.emplace(s.id(), Other{s, now, info.publication_handle, true, false});
     log_->debug("vehicle {} seen", s.id());
   }
+  state_instance_id_[info.instance_handle] = s.id();
   state_loss_.on_sample(s.id(), s.control_seq(), now);
   if (s.role() == msg::ROLE_LEADER) leader_rx_s_ = now;
 }
@@ -364,6 +470,9 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
       if (!o.dropped) {
         o.dropped = true;
         o.on_ground = false;
+        const core::Vec3 at = known.latest_pose_position_m.value_or(known.last_state.position_m);
+        if (std::hypot(at.x() - self.position_m.x(), at.y() - self.position_m.y()) <= sensing_radius_m_)
+          ++lost_within_sensing_;
         log_->warn("vehicle {} lost ({}): kept in the clique as an obstacle at its {} (within {:.2f} m) until it is "
                    "on the ground", id,
                    o.alive ? "no state for " + std::to_string(static_cast<int>(age * 1e3)) + " ms"
@@ -487,7 +596,7 @@ void VehicleNode::publish(std::optional<Outgoing> out) {
     std::lock_guard lock(mutex_);
     command_write_us_.add(took_us);
   }
-  state_writer_.write(out->state);
+  state_writer_->write(out->state);
 }
 
 VehicleNode::Outgoing VehicleNode::outgoing_locked(const core::Vec3& v, const core::Vec3& u,
@@ -541,6 +650,32 @@ void VehicleNode::write_status() {
   status_.set("others_alive", alive);
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
+  status_.set("spatial_partitions", spatial_ ? 1.0 : 0.0);
+  status_.set("sensing_radius_m", std::isfinite(sensing_radius_m_) ? sensing_radius_m_ : kNotMeasured);
+  status_.set("cell_changes", static_cast<double>(cell_changes_));
+  status_.set("cell_ix", applied_cell_ ? static_cast<double>(applied_cell_->ix) : kNotMeasured);
+  status_.set("cell_iy", applied_cell_ ? static_cast<double>(applied_cell_->iy) : kNotMeasured);
+  status_.set("neighbours_forgotten", static_cast<double>(neighbours_forgotten_));
+  status_.set("neighbours_lost_within_sensing", static_cast<double>(lost_within_sensing_));
+  // Received samples of every id (before the own-id filter) and their bytes (CDR size), as rates
+  // over the time since the previous status write (about 1 s), and in all.
+  const double now_s = mono_now_s();
+  const double span_s = now_s - status_rx_s_;
+  if (status_rx_s_ > 0.0 && span_s > 0.2) {
+    status_.set("state_rx_per_s", static_cast<double>(state_rx_ - state_rx_at_status_) / span_s);
+    status_.set("pose_rx_per_s", static_cast<double>(pose_rx_ - pose_rx_at_status_) / span_s);
+    status_.set("state_rx_bytes_per_s", static_cast<double>(state_rx_bytes_ - state_bytes_at_status_) / span_s);
+    status_.set("pose_rx_bytes_per_s", static_cast<double>(pose_rx_bytes_ - pose_bytes_at_status_) / span_s);
+  }
+  if (status_rx_s_ == 0.0 || span_s > 0.2) {
+    status_rx_s_ = now_s;
+    state_rx_at_status_ = state_rx_;
+    pose_rx_at_status_ = pose_rx_;
+    state_bytes_at_status_ = state_rx_bytes_;
+    pose_bytes_at_status_ = pose_rx_bytes_;
+  }
+  status_.set("state_rx_samples", static_cast<double>(state_rx_));
+  status_.set("pose_rx_samples", static_cast<double>(pose_rx_));
   app::set_percentiles(status_, "pose_rx_delay_us", rx_delay_us_);
   app::set_percentiles(status_, "wake_delay_us", wake_delay_us_);
   app::set_percentiles(status_, "step_us", step_us_);
@@ -590,6 +725,7 @@ int VehicleNode::run(app::StopSignal& stop) {
       seen_seq = pose_seq_;
     }
     if (stepped) publish(std::move(out));
+    apply_cell_change();
     if (now >= next_status) {
       write_status();
       next_status = now + 1.0;
@@ -597,7 +733,7 @@ int VehicleNode::run(app::StopSignal& stop) {
     // Woken early by a pose the callback left to the loop: the due time is recomputed.
     const auto another_pose = [this, seen_seq] {
       std::lock_guard lock(mutex_);
-      return pose_seq_ != seen_seq;
+      return pose_seq_ != seen_seq || (cell_ != applied_cell_ && !cell_move_failed_);
     };
     const double wake_s = std::min(due_s, next_status);
     if (stop.wait_for(std::chrono::duration<double>(std::max(0.0, wake_s - mono_now_s())), another_pose)) break;

@@ -257,6 +257,8 @@ std::map<std::string, Binding, std::less<>> bindings(Preset& p, std::string& way
       {"failsafe.link_hold_loss_fraction", real(fs.link_hold_loss_fraction)},
       {"failsafe.link_resume_loss_fraction", real(fs.link_resume_loss_fraction)},
       {"failsafe.link_land_after_s", real(fs.link_land_after_s)},
+      {"dds.cell_size_m", real(p.cells.cell_size_m)},
+      {"dds.cell_hysteresis_m", real(p.cells.hysteresis_m)},
   };
 }
 
@@ -293,6 +295,8 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
     return fail(origin, line_of("olfati." + ok.error().field), "olfati." + ok.error().message);
   if (auto ok = veh.validate(); !ok)
     return fail(origin, line_of("vehicle." + ok.error().field), "vehicle." + ok.error().message);
+  if (auto ok = p.cells.validate(); !ok)
+    return fail(origin, line_of("dds." + ok.error().field), "dds." + ok.error().message);
   if (sc.vehicles < 1 || sc.vehicles > kMaxVehicles)
     return fail(origin, line_of("scenario.vehicles"), "scenario.vehicles = " + std::to_string(sc.vehicles) +
                                                           " must be in 1.." + std::to_string(kMaxVehicles));

@@ -1,4 +1,6 @@
 // flock-mocap-bridge: OptiTrack Motive (NatNet) -> DDS pose samples (see mocap_bridge_node.hpp).
+#include <flock/common/config.hpp>
+
 #include "mocap_bridge_node.hpp"
 
 #include "flock/common/dds/cli.hpp"
@@ -68,6 +70,10 @@ int main(int argc, char** argv) {
   }
   auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge");
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
+  // The preset's [dds] keys place the poses in spatial partitions, as the agents read them.
+  auto preset = flock::dds::load_preset(common);
+  if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);
+  options.cells = preset->cells;
   auto node = flock::mocap::MocapBridgeNode::create(*dds, std::move(options));
   if (!node) return flock::app::make_logger("mocap_bridge")->error("cannot start: {}", node.error()), flock::to_int(flock::ExitCode::kFailure);
   return (*node)->run(stop);

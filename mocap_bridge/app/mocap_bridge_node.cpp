@@ -26,9 +26,10 @@ std::expected<std::unique_ptr<MocapBridgeNode>, std::string> MocapBridgeNode::cr
   auto participant = dds::Participant::create(dds_options);
   if (!participant) return std::unexpected(participant.error().message);
   self->participant_ = std::move(*participant);
-  auto writer = self->participant_->make_writer<msg::MocapPose>(dds::with_deadline(3.0 / self->options_.mocap_rate_hz));
-  if (!writer) return std::unexpected(writer.error().message);
-  self->pose_writer_ = *writer;
+  if (auto ok = self->options_.cells.validate(); !ok) return std::unexpected("dds." + ok.error().message);
+  self->pose_writers_.emplace(*self->participant_, self->options_.cells,
+                              dds::with_deadline(3.0 / self->options_.mocap_rate_hz));
+  self->log_->info("{}", dds::describe_spatial(self->options_.cells, dds_options.naming()));
   const auto& n = self->options_.natnet;
   self->log_->info("NatNet server {} command port {}, {} (data port {}, group {}), {} bodies, {}-up", n.server_ip,
                    n.command_port, n.unicast ? "unicast" : "multicast", n.data_port, n.multicast_group,
@@ -114,10 +115,11 @@ bool MocapBridgeNode::publish(const natnet::FrameOfData& frame, double now_s) {
       log_->warn("vehicle {}: new track at ({:.3f}, {:.3f}, {:.3f}) m after {:.2f} s without an accepted pose",
                  pose.vehicle_id, p.x(), p.y(), p.z(), tracker_.params().estimator.reinit_after_s);
     }
-    if (pose_writer_.write(sample)) {
+    if (pose_writers_->write(sample)) {
       ++poses_published_;
     } else if (limiter_.allow("write")) {
-      log_->error("pose write failed for vehicle {}", pose.vehicle_id);
+      log_->error("pose write failed for vehicle {}{}", pose.vehicle_id,
+                  pose_writers_->last_error().empty() ? std::string() : ": " + pose_writers_->last_error());
     }
   }
   return true;

@@ -14,6 +14,7 @@
 
 #include "flock/common/app/logging.hpp"
 #include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/spatial.hpp"
 #include "flock/common/app/run_shell.hpp"
 #include "flock/natnet/body_map.hpp"
 #include "flock/mocap/pose_tracker.hpp"
@@ -35,6 +36,7 @@ struct MocapBridgeOptions {
   double stream_timeout_s = 0.5;        ///< warn when no frame arrives for this long
   double stats_period_s = 10.0;         ///< log the counters this often (debug)
   PoseTrackerParams tracking;           ///< frame advance, frozen bodies, jump gate, velocity filter
+  core::CellParams cells;               ///< spatial partitions of the poses (the preset's [dds] keys)
 };
 
 class MocapBridgeNode {
@@ -55,7 +57,8 @@ class MocapBridgeNode {
   natnet::NatNetClient client_;
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::Writer<msg::MocapPose> pose_writer_;
+  /// A writer per vehicle in the cell of its position (dds/spatial.hpp), or one for all with cells off.
+  std::optional<dds::VehiclePoseWriters> pose_writers_;
   app::RateLimiter limiter_{std::chrono::milliseconds(2000)};
   std::uint64_t poses_published_ = 0;
   std::uint64_t untracked_ = 0;

@@ -62,9 +62,8 @@ std::expected<std::unique_ptr<SimNode>, std::string> SimNode::create(const dds::
   const double period = 1.0 / self->pose_rate_hz();
   const double control_deadline_s = 3.0 * p.mrf.period_s;
 
-  auto pose = self->participant_->make_writer<msg::MocapPose>(dds::with_deadline(3.0 * period));
-  if (!pose) return std::unexpected(pose.error().message);
-  self->pose_writer_ = *pose;
+  self->pose_writers_.emplace(*self->participant_, p.cells, dds::with_deadline(3.0 * period));
+  self->log_->info("{}", dds::describe_spatial(p.cells, dds.naming()));
   auto status = self->participant_->make_writer<msg::VehicleStatus>();
   if (!status) return std::unexpected(status.error().message);
   self->status_writer_ = *status;
@@ -239,6 +238,7 @@ void SimNode::write_status() {
   status_.set("rejected_not-owner", static_cast<double>(rejects_.count(dds::RejectReason::kNotOwner)));
   status_.set("deadline_misses", static_cast<double>(deadline_misses_));
   status_.set("estops", static_cast<double>(estops_));
+  status_.set("pose_cell_changes", static_cast<double>(pose_writers_->cell_changes()));
   status_.set("estop_latency_ms_max", estop_latency_ms_max_);
   app::set_percentiles(status_, "command_transport_us", command_transport_us_);
   app::set_percentiles(status_, "pose_to_command_us", pose_to_command_us_);
@@ -324,7 +324,10 @@ int SimNode::run(app::StopSignal& stop) {
     last = now;
     for (auto& p : poses) {
       p.stamp_ns(wall_now_ns());  // each sample is stamped as it is published
-      pose_writer_.write(p);
+      if (!pose_writers_->write(p) && !pose_writers_->last_error().empty() && !pose_error_logged_) {
+        pose_error_logged_ = true;
+        log_->error("pose of vehicle {}: {}", p.id(), pose_writers_->last_error());
+      }
     }
     if (!statuses.empty()) {
       for (auto& s : statuses) status_writer_.write(s);

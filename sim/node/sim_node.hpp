@@ -14,6 +14,7 @@
 #include "flock/common/app/logging.hpp"
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/spatial.hpp"
 #include "flock/common/app/run_shell.hpp"
 #include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/validation.hpp"
@@ -96,7 +97,9 @@ class SimNode {
   app::LatencyHistogram command_transport_us_;
   app::LatencyHistogram pose_to_command_us_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::Writer<msg::MocapPose> pose_writer_;
+  /// A writer per vehicle in the cell of its position (dds/spatial.hpp), or one for all with cells off.
+  std::optional<dds::VehiclePoseWriters> pose_writers_;
+  bool pose_error_logged_ = false;
   dds::Writer<msg::VehicleStatus> status_writer_;
 };
 

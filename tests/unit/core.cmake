@@ -13,6 +13,7 @@ add_executable(unit_core
   core/test_jog.cpp
   core/test_guidance.cpp
   core/test_spatial_grid.cpp
+  core/test_spatial_cells.cpp
   core/test_runner_scale.cpp
 )
 target_link_libraries(unit_core PRIVATE flock::core flock::sim_models flock::config flock::runlog

@@ -208,10 +208,7 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
   // swarm is the topics' namespace instead.
   const std::string partition = dds_partition(options.naming());
   fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  if (!partition.empty()) pub_qos.partition().push_back(partition.c_str());
-  // With security, a vehicle's writers also publish in its partition, which only its permissions grant.
-  if (self->secure() && self->options_.vehicle_id != 0)
-    pub_qos.partition().push_back(vehicle_partition(self->options_.vehicle_id).c_str());
+  for (const auto& p : self->base_publisher_partitions()) pub_qos.partition().push_back(p.c_str());
   self->publisher_ = self->participant_->create_publisher(pub_qos);
   if (self->publisher_ == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot create the publisher for swarm '" +
@@ -227,6 +224,80 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
   log->debug("participant '{}' on domain {} (profile '{}', swarm '{}', {} names)", options.node_name,
              options.domain_id, options.profile, options.swarm, options.ros2_names ? "ROS 2" : "plain");
   return self;
+}
+
+std::vector<std::string> Participant::base_publisher_partitions() const {
+  std::vector<std::string> out;
+  const std::string partition = dds_partition(options_.naming());
+  if (!partition.empty()) out.push_back(partition);
+  // With security, a vehicle's writers also publish in its partition, which only its permissions grant.
+  if (secure() && options_.vehicle_id != 0) out.push_back(vehicle_partition(options_.vehicle_id));
+  return out;
+}
+
+namespace {
+fdds::PartitionQosPolicy partition_policy(const std::vector<std::string>& a, const std::vector<std::string>& b = {}) {
+  fdds::PartitionQosPolicy policy;
+  for (const auto& p : a) policy.push_back(p.c_str());
+  for (const auto& p : b) policy.push_back(p.c_str());
+  return policy;
+}
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
+
+std::expected<void, DdsError> PartitionedPublisher::set_partitions(const std::vector<std::string>& extra) {
+  if (extra == extra_) return {};
+  fdds::PublisherQos qos = publisher_->get_qos();
+  qos.partition() = partition_policy(base_, extra);
+  if (publisher_->set_qos(qos) != ReturnCode_t::RETCODE_OK)
+    return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot move a publisher to partitions " + joined(extra)});
+  extra_ = extra;
+  return {};
+}
+
+std::expected<void, DdsError> PartitionedSubscriber::set_partitions(const std::vector<std::string>& partitions) {
+  if (partitions == partitions_) return {};
+  fdds::SubscriberQos qos = subscriber_->get_qos();
+  qos.partition() = partition_policy(partitions);
+  if (subscriber_->set_qos(qos) != ReturnCode_t::RETCODE_OK)
+    return std::unexpected(DdsError{DdsErrc::kSubscriber, "cannot move a subscriber to partitions " + joined(partitions)});
+  partitions_ = partitions;
+  return {};
+}
+
+std::expected<PartitionedPublisher*, DdsError> Participant::make_publisher(const std::vector<std::string>& extra) {
+  if (options_.ros2_names && !extra.empty())
+    return std::unexpected(DdsError{DdsErrc::kBadOption, "ROS 2 names use no partitions: cannot publish in " + joined(extra)});
+  const auto base = base_publisher_partitions();
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition() = partition_policy(base, extra);
+  fdds::Publisher* raw = participant_->create_publisher(qos);
+  if (raw == nullptr)
+    return std::unexpected(DdsError{DdsErrc::kPublisher, "cannot create a publisher in partitions " + joined(extra)});
+  std::unique_ptr<PartitionedPublisher> p(new PartitionedPublisher(raw, base));
+  p->extra_ = extra;
+  std::lock_guard lock(mutex_);
+  own_publishers_.push_back(std::move(p));
+  return own_publishers_.back().get();
+}
+
+std::expected<PartitionedSubscriber*, DdsError> Participant::make_subscriber(const std::vector<std::string>& partitions) {
+  if (options_.ros2_names)
+    return std::unexpected(DdsError{DdsErrc::kBadOption, "ROS 2 names use no partitions: cannot subscribe to " + joined(partitions)});
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  qos.partition() = partition_policy(partitions);
+  fdds::Subscriber* raw = participant_->create_subscriber(qos);
+  if (raw == nullptr)
+    return std::unexpected(DdsError{DdsErrc::kSubscriber, "cannot create a subscriber of partitions " + joined(partitions)});
+  std::unique_ptr<PartitionedSubscriber> s(new PartitionedSubscriber(raw));
+  s->partitions_ = partitions;
+  std::lock_guard lock(mutex_);
+  own_subscribers_.push_back(std::move(s));
+  return own_subscribers_.back().get();
 }
 
 detail::OwnerCheck Participant::owner_check(const std::string& topic) {
@@ -278,15 +349,15 @@ std::expected<fdds::Topic*, DdsError> Participant::find_or_create_topic(
 }
 
 std::expected<fdds::DataWriter*, DdsError> Participant::create_writer(
-    fdds::Topic* topic, const std::string& topic_name, const EndpointOptions& options) {
-  fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
+    fdds::Topic* topic, const std::string& topic_name, const EndpointOptions& options, fdds::Publisher* publisher) {
+  fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
   const std::string profile = topic_name + "_writer";
-  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+  if (publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     return std::unexpected(DdsError{DdsErrc::kProfile, "no data_writer profile '" + profile + "'"});
   }
   if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
   auto listener = std::make_unique<detail::WriterListener>(topic_name, incompatible_qos_);
-  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener.get(),
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, qos, listener.get(),
                                                            fdds::StatusMask::offered_incompatible_qos());
   if (writer == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kWriter, "cannot create a writer on '" + topic_name + "'"});
@@ -298,10 +369,10 @@ std::expected<fdds::DataWriter*, DdsError> Participant::create_writer(
 
 std::expected<fdds::DataReader*, DdsError> Participant::create_reader(
     fdds::Topic* topic, const std::string& topic_name, const EndpointOptions& options,
-    fdds::DataReaderListener* listener) {
-  fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
+    fdds::DataReaderListener* listener, fdds::Subscriber* subscriber) {
+  fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
   const std::string profile = topic_name + "_reader";
-  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+  if (subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     return std::unexpected(DdsError{DdsErrc::kProfile, "no data_reader profile '" + profile + "'"});
   }
   if (options.deadline_s) qos.deadline().period = eprosima::fastrtps::Duration_t(*options.deadline_s);
@@ -321,7 +392,7 @@ std::expected<fdds::DataReader*, DdsError> Participant::create_reader(
     }
   }
   fdds::DataReader* reader =
-      subscriber_->create_datareader(description, qos, listener, fdds::StatusMask::all());
+      subscriber->create_datareader(description, qos, listener, fdds::StatusMask::all());
   if (reader == nullptr) {
     return std::unexpected(DdsError{DdsErrc::kReader, "cannot create a reader on '" + topic_name + "'"});
   }

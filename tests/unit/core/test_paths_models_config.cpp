@@ -189,6 +189,28 @@ TEST(Config, RealKeysRefuseInfinityNanAndTrailingGarbageNamingTheValue) {
             std::string::npos);
 }
 
+TEST(Config, DdsCellKeysDefaultOnAndRefuseBadValuesNamingKeyAndValue) {
+  const auto p = config::load_preset("paper-tuned");
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(config::preset_value(*p, "dds.cell_size_m").value(), "10");
+  EXPECT_EQ(config::preset_value(*p, "dds.cell_hysteresis_m").value(), "0.25");
+  config::ConfigTable off;
+  ASSERT_TRUE(config::add_override(off, "dds.cell_size_m=0"));
+  const auto q = config::load_preset("paper-tuned", "", off);
+  ASSERT_TRUE(q.has_value()) << q.error().message;  // off with the default hysteresis is no error
+  EXPECT_FALSE(q->cells.enabled());
+  for (const char* text : {"[dds]\ncell_size_m = -2\n", "[dds]\ncell_size_m = 2\ncell_hysteresis_m = 0.75\n"}) {
+    const auto table = config::parse_config_text(text, "p.conf").value();
+    const auto sut = config::preset_from_table(table, "p", "p.conf");
+    ASSERT_FALSE(sut.has_value()) << text;
+    EXPECT_NE(sut.error().message.find("p.conf:"), std::string::npos) << sut.error().message;
+    EXPECT_NE(sut.error().message.find("dds.cell_"), std::string::npos) << sut.error().message;
+  }
+  const auto table = config::parse_config_text("[dds]\ncell_size_m = 2\ncell_hysteresis_m = 0.75\n", "p.conf").value();
+  const auto msg = config::preset_from_table(table, "p", "p.conf").error().message;
+  EXPECT_NE(msg.find("p.conf:3: dds.cell_hysteresis_m = 0.75"), std::string::npos) << msg;
+}
+
 TEST(Config, AltitudeMustBeAboveTheFloorAndBelowTenMetres) {
   for (const char* bad : {"-1", "0", "0.1", "10.5", "1000"}) {
     const auto table = config::parse_config_text(std::string("[scenario]\naltitude_m = ") + bad + "\n", "p.conf").value();

@@ -42,3 +42,13 @@ TEST(Names, Ros2NamesRefuseASwarmThatIsNoRos2NameAndSayWhich) {
 
 }  // namespace
 }  // namespace flock::dds
+
+namespace flock::dds {
+TEST(Names, SpatialPartitionsDeriveFromTheSwarm) {
+  const Naming plain{false, "lab"};
+  EXPECT_EQ(cell_partition(plain, 3, -2), "lab.c.3.-2");
+  EXPECT_EQ(cell_partition(plain, -1, 0), "lab.c.-1.0");
+  EXPECT_EQ(leader_partition(plain), "lab.leader");
+  EXPECT_EQ(every_cell_partition(plain), "lab.c.*");
+}
+}  // namespace flock::dds

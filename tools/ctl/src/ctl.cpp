@@ -242,12 +242,20 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   const double value = kind == "nan" ? nan : kind == "range" ? 1e6 : 0.5;
   const std::uint32_t sample_id = kind == "bad-id" ? 9999u : id;
   auto wait_match = [&](fdds::DataWriter* w) { wait_for_readers(w, 0, 3.0); };
+  // Poses and states also go to every cell ("<swarm>.c.*"): the agents read theirs from the cells
+  // around them (spatial partitions, docs/swarm.md), wherever they are.
+  dds::PartitionedPublisher* everywhere = nullptr;
+  if (!c.common.ros2_names && (topic == "pose" || topic == "state")) {
+    auto pub = c.participant->make_publisher({dds::every_cell_partition(c.participant->options().naming())});
+    if (!pub) return c.log->error("{}", pub.error().message), 1;
+    everywhere = *pub;
+  }
   int sent = 0;
   if (kind == "airframe" && (topic != "pose" || at_m.size() != 3)) {
     return c.log->error("inject --kind airframe goes with --topic pose and --at X,Y,Z (m, ENU)"), 2;
   }
   if (topic == "pose") {
-    auto w = c.participant->make_writer<msg::MocapPose>(kOfferedDeadline);
+    auto w = c.participant->make_writer<msg::MocapPose>(kOfferedDeadline, everywhere);
     if (!w) return c.log->error("{}", w.error().message), 1;
     wait_match(w->raw());
     for (int i = 0; i < count; ++i) {
@@ -270,7 +278,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
       std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / rate_hz));
     }
   } else if (topic == "state") {
-    auto w = c.participant->make_writer<msg::UavState>(kOfferedDeadline);
+    auto w = c.participant->make_writer<msg::UavState>(kOfferedDeadline, everywhere);
     if (!w) return c.log->error("{}", w.error().message), 1;
     wait_match(w->raw());
     for (int i = 0; i < count; ++i) {

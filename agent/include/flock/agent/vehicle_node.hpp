@@ -21,6 +21,12 @@
 // stamp of the own pose (the agents' phases differ by up to one period). Own velocity: from the
 // pose sample if it carries one, else a filtered finite difference of positions; zero once the
 // own pose is older than failsafe.pose_timeout_s.
+// Spatial partitions (dds/spatial.hpp, docs/swarm.md): the state and pose readers are on a
+// subscriber of their own that reads the 3 × 3 block of cells around this vehicle's cell plus the
+// leader's partition (the swarm's until the first own pose), and the state writer publishes in the
+// cell too (the leader's also in "<swarm>.leader"); both move when the vehicle changes cell (the
+// hysteresis rule), from the run loop's thread. A vehicle whose writer unmatches while it is
+// farther than the guaranteed radius left the block: it is forgotten, not lost.
 
 #include <flock/common/flight_setup.hpp>
 #include <flock/core/guidance.hpp>
@@ -29,6 +35,7 @@
 #include "flock/common/dds/mission_gate.hpp"
 #include "flock/common/failsafe/mode_machine.hpp"
 #include "flock/common/dds/participant.hpp"
+#include "flock/common/dds/spatial.hpp"
 #include "flock/common/app/run_shell.hpp"
 #include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/validation.hpp"
@@ -94,6 +101,11 @@ class VehicleNode {
   void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
   void on_state_liveliness(const eprosima::fastdds::dds::LivelinessChangedStatus& s);
+  /// A state or pose writer unmatched: with spatial partitions, the vehicles it wrote for that are
+  /// beyond the guaranteed radius left the block and are forgotten.
+  void on_writer_unmatched(bool state, const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+  /// Run loop: moves the subscriber and the state writer to the cell on_pose decided.
+  void apply_cell_change();
   void on_mission(const msg::MissionCommand& m, const eprosima::fastdds::dds::SampleInfo& info);
   void on_deadline_missed(const char* topic, std::uint32_t count);
   /// Samples built under the lock and written after it is released: a write may deliver to this
@@ -144,6 +156,23 @@ class VehicleNode {
   std::map<std::uint32_t, Other> others_;
   std::optional<double> leader_rx_s_;
   std::map<std::uint32_t, core::Vec3> other_pose_m_;  ///< latest valid pose position of every other id
+  std::map<std::uint32_t, eprosima::fastrtps::rtps::InstanceHandle_t> other_pose_writer_;  ///< who wrote it
+  /// The state instances of the vehicles in others_: state deadline misses of another (forgotten)
+  /// vehicle's instance are not counted.
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::uint32_t> state_instance_id_;
+  // spatial partitions
+  bool spatial_ = false;
+  double sensing_radius_m_;                   ///< the guidance's (capped with spatial partitions)
+  std::optional<core::Cell> cell_;            ///< this vehicle's cell (hysteresis rule), decided in on_pose
+  std::optional<core::Cell> applied_cell_;    ///< the cell the subscriber and state writer are in
+  bool cell_move_failed_ = false;             ///< the latest move failed: retried by the loop, not spun on
+  std::uint64_t cell_changes_ = 0;
+  std::uint64_t neighbours_forgotten_ = 0;    ///< left the block beyond the guaranteed radius
+  std::uint64_t lost_within_sensing_ = 0;     ///< a vehicle within the sensing radius was lost
+  // received samples (all ids, before any filter), per status interval and in all
+  std::uint64_t state_rx_ = 0, pose_rx_ = 0, state_rx_bytes_ = 0, pose_rx_bytes_ = 0;
+  std::uint64_t state_rx_at_status_ = 0, pose_rx_at_status_ = 0, state_bytes_at_status_ = 0, pose_bytes_at_status_ = 0;
+  double status_rx_s_ = 0.0;
   // own output memory
   core::Vec3 last_input_mps2_ = core::Vec3::Zero();
   std::uint32_t control_seq_ = 0;
@@ -170,7 +199,8 @@ class VehicleNode {
   std::atomic<app::StopSignal*> wake_{nullptr};
 
   std::unique_ptr<dds::Participant> participant_;
-  dds::Writer<msg::UavState> state_writer_;
+  std::optional<dds::CellWriter<msg::UavState>> state_writer_;
+  dds::PartitionedSubscriber* neighbour_subscriber_ = nullptr;  ///< state and pose readers (spatial only)
   dds::Writer<msg::VelocityCommand> command_writer_;
 };
 

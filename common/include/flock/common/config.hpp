@@ -11,6 +11,7 @@
 #include "flock/core/leader_path.hpp"
 #include "flock/core/mrf_params.hpp"
 #include "flock/core/olfati_saber.hpp"
+#include "flock/core/spatial_cells.hpp"
 #include "flock/core/vasarhelyi.hpp"
 #include "flock/core/vehicle_params.hpp"
 
@@ -83,6 +84,9 @@ struct Preset {
   core::VehicleModelParams vehicle;
   ScenarioParams scenario;
   FailsafeParams failsafe;
+  /// [dds] cell_size_m, cell_hysteresis_m: spatial DDS partitions (docs/swarm.md "Spatial
+  /// partitions"); on by default with 10 m cells, cell_size_m = 0 turns them off.
+  core::CellParams cells;
 };
 
 /// Directory holding the shipped presets: $FLOCK_PRESET_DIR, else the source tree's config/presets.

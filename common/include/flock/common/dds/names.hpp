@@ -6,6 +6,7 @@
 //           `ros2 topic echo /flock/state` reads swarm "flock".
 // Pure string functions: no DDS.
 
+#include <cstdint>
 #include <expected>
 #include <string>
 #include <string_view>
@@ -23,6 +24,12 @@ std::string dds_topic_name(std::string_view topic, const Naming& naming);
 std::string dds_type_name(std::string_view idl_type, const Naming& naming);
 /// The partition the swarm's endpoints use: the swarm name, or none ("") with ROS 2 names.
 std::string dds_partition(const Naming& naming);
+/// Spatial partitions (plain names only; docs/swarm.md "Spatial partitions"): the partition of
+/// cell (ix, iy), "<swarm>.c.<ix>.<iy>"; the leader's, "<swarm>.leader"; and "<swarm>.c.*", a
+/// writer pattern that matches every cell (flock-ctl inject reaches every agent with it).
+std::string cell_partition(const Naming& naming, std::int64_t ix, std::int64_t iy);
+std::string leader_partition(const Naming& naming);
+std::string every_cell_partition(const Naming& naming);
 /// Not empty; with ROS 2 names also a ROS 2 name token: letters, digits and '_', not starting
 /// with a digit, no "__" (ROS 2's topic name rules). The error names the bad value.
 std::expected<void, std::string> check_swarm_name(const Naming& naming);

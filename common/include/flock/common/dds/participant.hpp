@@ -113,6 +113,40 @@ class Reader {
   fdds::DataReader* reader_ = nullptr;
 };
 
+/// A publisher of its own (Participant::make_publisher). Its writers publish in the participant's
+/// partitions (the swarm's; with security also the vehicle's "@v<N>") plus `extra` ones, which
+/// set_partitions changes at run time: PARTITION is a changeable QoS, and discovery tells every
+/// remote reader, which matches or unmatches the writers as the new partitions say. Not with ROS 2
+/// names (no partitions). Owned by the participant; set_partitions is not thread-safe.
+class PartitionedPublisher {
+ public:
+  std::expected<void, DdsError> set_partitions(const std::vector<std::string>& extra);
+  const std::vector<std::string>& extra_partitions() const { return extra_; }
+  fdds::Publisher* raw() const { return publisher_; }
+
+ private:
+  friend class Participant;
+  PartitionedPublisher(fdds::Publisher* p, std::vector<std::string> base) : publisher_(p), base_(std::move(base)) {}
+  fdds::Publisher* publisher_;
+  std::vector<std::string> base_;
+  std::vector<std::string> extra_;
+};
+
+/// A subscriber of its own (Participant::make_subscriber) whose readers read exactly the given
+/// partitions (not the swarm's), changeable at run time like PartitionedPublisher's.
+class PartitionedSubscriber {
+ public:
+  std::expected<void, DdsError> set_partitions(const std::vector<std::string>& partitions);
+  const std::vector<std::string>& partitions() const { return partitions_; }
+  fdds::Subscriber* raw() const { return subscriber_; }
+
+ private:
+  friend class Participant;
+  explicit PartitionedSubscriber(fdds::Subscriber* s) : subscriber_(s) {}
+  fdds::Subscriber* subscriber_;
+  std::vector<std::string> partitions_;
+};
+
 namespace detail {
 /// Logs an incompatible-QoS match (a node with another preset or profile) as an error naming the
 /// topic, the side ("reader"/"writer") and the policy, and counts it in `counter`.
@@ -235,29 +269,39 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
+  /// A writer on the participant's publisher, or on `on` (make_publisher).
   template <class Msg>
-  std::expected<Writer<Msg>, DdsError> make_writer(const EndpointOptions& options = {}) {
+  std::expected<Writer<Msg>, DdsError> make_writer(const EndpointOptions& options = {},
+                                                   PartitionedPublisher* on = nullptr) {
     auto topic = topic_for<Msg>();
     if (!topic) return std::unexpected(topic.error());
-    auto w = create_writer(*topic, TopicTraits<Msg>::kName, options);
+    auto w = create_writer(*topic, TopicTraits<Msg>::kName, options, on != nullptr ? on->raw() : publisher_);
     if (!w) return std::unexpected(w.error());
     return Writer<Msg>(*w);
   }
 
+  /// A reader on the participant's subscriber (the swarm's partition), or on `on` (make_subscriber).
   template <class Msg>
   std::expected<Reader<Msg>, DdsError> make_reader(ReaderCallbacks<Msg> callbacks,
-                                                   const EndpointOptions& options = {}) {
+                                                   const EndpointOptions& options = {},
+                                                   PartitionedSubscriber* on = nullptr) {
     auto topic = topic_for<Msg>();
     if (!topic) return std::unexpected(topic.error());
     const double delay_s = std::string(TopicTraits<Msg>::kName) == "state" ? options_.state_delay_s : 0.0;
     auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_, delay_s,
                                                                     owner_check(TopicTraits<Msg>::kName));
-    auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get());
+    auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get(),
+                           on != nullptr ? on->raw() : subscriber_);
     if (!r) return std::unexpected(r.error());
     std::lock_guard lock(mutex_);
     listeners_.push_back(std::move(listener));
     return Reader<Msg>(*r);
   }
+
+  /// A publisher of its own, in the participant's partitions plus `extra` (PartitionedPublisher).
+  std::expected<PartitionedPublisher*, DdsError> make_publisher(const std::vector<std::string>& extra);
+  /// A subscriber of its own, reading exactly `partitions` (PartitionedSubscriber).
+  std::expected<PartitionedSubscriber*, DdsError> make_subscriber(const std::vector<std::string>& partitions);
 
   fdds::DomainParticipant* raw() const { return participant_; }
   /// Remote endpoints refused so far for an incompatible QoS (each is also logged as an error).
@@ -282,11 +326,15 @@ class Participant {
       const std::string& name, const std::function<fdds::TopicDataType*()>& make_type);
   std::expected<fdds::DataWriter*, DdsError> create_writer(fdds::Topic* topic,
                                                            const std::string& topic_name,
-                                                           const EndpointOptions& options);
+                                                           const EndpointOptions& options,
+                                                           fdds::Publisher* publisher);
   std::expected<fdds::DataReader*, DdsError> create_reader(fdds::Topic* topic,
                                                            const std::string& topic_name,
                                                            const EndpointOptions& options,
-                                                           fdds::DataReaderListener* listener);
+                                                           fdds::DataReaderListener* listener,
+                                                           fdds::Subscriber* subscriber);
+  /// The partitions of every publisher: the swarm's, with security also the vehicle's.
+  std::vector<std::string> base_publisher_partitions() const;
 
   ParticipantOptions options_;
   fdds::DomainParticipant* participant_ = nullptr;
@@ -298,6 +346,8 @@ class Participant {
   std::atomic<int> incompatible_qos_{0};
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   std::vector<std::unique_ptr<fdds::DataWriterListener>> writer_listeners_;
+  std::vector<std::unique_ptr<PartitionedPublisher>> own_publishers_;
+  std::vector<std::unique_ptr<PartitionedSubscriber>> own_subscribers_;
   WriterOwnership ownership_;
   std::unique_ptr<fdds::DomainParticipantListener> discovery_listener_;
 };

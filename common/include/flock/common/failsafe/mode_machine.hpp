@@ -61,6 +61,9 @@ class SampleLossWindow {
  public:
   explicit SampleLossWindow(double window_s) : window_s_(window_s) {}
   void on_sample(std::uint32_t stream, std::uint64_t seq, double now_s);
+  /// Forgets a stream that stopped on purpose (a vehicle out of the spatial block): its next
+  /// sample starts it afresh instead of counting the gap as lost.
+  void forget(std::uint32_t stream) { last_.erase(stream); }
   /// lost / (lost + received) over (now_s - window_s, now_s]; nullopt below `min_expected` samples.
   std::optional<double> loss_fraction(double now_s, int min_expected = 20) const;
 
