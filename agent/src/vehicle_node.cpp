@@ -470,8 +470,10 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
       if (!o.dropped) {
         o.dropped = true;
         o.on_ground = false;
+        // Counted while this vehicle flocks on a fresh pose: not when the whole swarm shuts down.
         const core::Vec3 at = known.latest_pose_position_m.value_or(known.last_state.position_m);
-        if (std::hypot(at.x() - self.position_m.x(), at.y() - self.position_m.y()) <= sensing_radius_m_)
+        if (machine_.mode() == failsafe::Mode::kFlocking && now_s - pose_rx_s_ <= preset_.failsafe.pose_timeout_s &&
+            std::hypot(at.x() - self.position_m.x(), at.y() - self.position_m.y()) <= sensing_radius_m_)
           ++lost_within_sensing_;
         log_->warn("vehicle {} lost ({}): kept in the clique as an obstacle at its {} (within {:.2f} m) until it is "
                    "on the ground", id,
