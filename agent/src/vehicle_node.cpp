@@ -678,6 +678,8 @@ void VehicleNode::write_status() {
   }
   status_.set("state_rx_samples", static_cast<double>(state_rx_));
   status_.set("pose_rx_samples", static_cast<double>(pose_rx_));
+  status_.set("state_rx_bytes", static_cast<double>(state_rx_bytes_));
+  status_.set("pose_rx_bytes", static_cast<double>(pose_rx_bytes_));
   app::set_percentiles(status_, "pose_rx_delay_us", rx_delay_us_);
   app::set_percentiles(status_, "wake_delay_us", wake_delay_us_);
   app::set_percentiles(status_, "step_us", step_us_);

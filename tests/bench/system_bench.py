@@ -10,7 +10,11 @@ from the status files: per agent, pose stamp -> pose received -> step started ->
 command written (each agent's whole-run p50/p99/p99.9; reported as the median of the agents' p50
 and the worst agent's p99 and p99.9), and at the sim, command stamp -> command received and pose
 stamp -> command received (end to end, over every command of the run, with iRobot
-ros2-performance's late (> min(0.2 period, 5 ms)) and too-late (> period) counts). Results go to
+ros2-performance's late (> min(0.2 period, 5 ms)) and too-late (> period) counts). Traffic per
+agent: the samples and bytes each agent received on `state` and `pose` (every id, before its
+own-id filter; bytes = CDR size) over the steady window, from its status file's counters read at
+both ends of the window, as the median over the agents. --set section.key=value is passed to
+flock-swarm (e.g. --set dds.cell_size_m=0: spatial partitions off, to compare). Results go to
 one JSON file.
 
 Targets (issue 14): end-to-end p99 <= 2 ms and <= 3x the raw round trip at 7 vehicles, no
@@ -22,7 +26,7 @@ Discovery: the loopback profile's simple discovery has every participant announc
 client of one Fast DDS Discovery Server on 127.0.0.1:11811 (fast-discovery-server, fastdds-tools;
 the loopback_discovery_client profile), which sends each client only what it must match.
 
-usage: system_bench.py BIN_DIR [--sizes 7 20 50 100] [--duration 30] [--server-above 30] [--out FILE]
+usage: system_bench.py BIN_DIR [--sizes 7 20 50 100] [--duration 30] [--server-above 30] [--set K=V]... [--out FILE]
 """
 import argparse, json, os, re, subprocess, sys, tempfile, time
 
@@ -71,7 +75,24 @@ def bench_preset(n, tmp):
     return path
 
 
-def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False):
+RX_KEYS = ("state_rx_samples", "pose_rx_samples", "state_rx_bytes", "pose_rx_bytes")
+
+
+def rx_counters(status_dir):
+    """Each agent's received-sample counters now: {agent name: {key: value}}."""
+    out = {}
+    for name in os.listdir(status_dir) if os.path.isdir(status_dir) else []:
+        if not name.startswith("agent-"):
+            continue
+        try:
+            s = json.load(open(os.path.join(status_dir, name)))
+        except (OSError, json.JSONDecodeError):
+            continue
+        out[name[:-5]] = {k: s.get(k) for k in RX_KEYS}
+    return out
+
+
+def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False, sets=()):
     out_dir = os.path.join(tmp, f"swarm-{n}")
     preset = bench_preset(n, tmp)
     common = ["--domain", str(domain), "--log-level", "warn"]
@@ -89,7 +110,7 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         common += ["--dds-profile", "udp_only"]
     swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
                               "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "120",
-                              "--swarm", "bench"] + swarm_extra + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                              "--swarm", "bench"] + swarm_extra + [a for kv in sets for a in ("--set", kv)] + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     pong = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--pong", "--swarm", "bench-ping"] + common,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     lines = []
@@ -107,10 +128,13 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
     ping = subprocess.Popen([os.path.join(bin_dir, "flock-dds-ping"), "--swarm", "bench-ping", "--rate-hz", "20",
                              "--duration", str(max(5, duration - 14))] + common, stdout=subprocess.PIPE,
                             stderr=subprocess.DEVNULL, text=True)
+    status_dir = os.path.join(out_dir, "status")
     before = {p: proc_sample(p) for p in children(swarm.pid)}
+    rx_before = rx_counters(status_dir)
     t0 = time.time()
     time.sleep(max(5, duration - 12))
     after = {p: proc_sample(p) for p in children(swarm.pid)}
+    rx_after = rx_counters(status_dir)
     window = time.time() - t0
     ping_out, _ = ping.communicate(timeout=60)
     rest, _ = swarm.communicate(timeout=duration + 120)
@@ -136,7 +160,6 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
     except (IndexError, json.JSONDecodeError):
         raw = {}
     mean = lambda xs: sum(xs) / len(xs) if xs else None
-    status_dir = os.path.join(out_dir, "status")
     statuses = {}
     for name in os.listdir(status_dir):
         try:
@@ -150,6 +173,16 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         xs = sorted(x for x in xs if x is not None)
         return xs[len(xs) // 2] if xs else None
 
+    # Per agent over the steady window (the status files are rewritten every second, so each end is
+    # up to 1 s old: the rates are over the window, to about 1 s in 20).
+    rx = {k: [] for k in RX_KEYS}
+    for name, b in rx_before.items():
+        a = rx_after.get(name)
+        if not a:
+            continue
+        for k in RX_KEYS:
+            if a.get(k) is not None and b.get(k) is not None:
+                rx[k].append((a[k] - b[k]) / window)
     hops = {}
     for hop in ("pose_rx_delay_us", "wake_delay_us", "step_us", "command_write_us"):
         hops[hop] = {"p50": median([s.get(hop + "_p50") for s in agent_status]),
@@ -186,6 +219,11 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         "agent_rss_mb_mean": mean([a["rss_mb"] for a in agents]),
         "agent_rss_mb_max": max([a["rss_mb"] for a in agents], default=None),
         "agents_sampled": len(agents),
+        "sets": list(sets),
+        "rx_per_agent_median": {k.replace("_samples", "_samples_per_s").replace("_bytes", "_bytes_per_s"): median(v)
+                                for k, v in rx.items()},
+        "rx_per_agent_max": {k.replace("_samples", "_samples_per_s").replace("_bytes", "_bytes_per_s"): max(v, default=None)
+                             for k, v in rx.items()},
         "load_avg_1min_end": os.getloadavg()[0],
     }
 
@@ -210,6 +248,8 @@ def main():
     ap.add_argument("--udp-only", action="store_true", help="the udp_only profile (the plain baseline of --secure)")
     ap.add_argument("--server-above", type=int, default=30,
                     help="use a Discovery Server for swarms larger than this")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="passed to flock-swarm, e.g. dds.cell_size_m=0 (spatial partitions off) or scenario.init_box_m=12")
     ap.add_argument("--out", default="system_bench.json")
     a = ap.parse_args()
     results = []
@@ -217,7 +257,7 @@ def main():
         for n in a.sizes:
             print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
             r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above and not (a.secure or a.udp_only),
-                         a.secure, a.udp_only)
+                         a.secure, a.udp_only, a.sets)
             print(json.dumps(r), flush=True)
             results.append(r)
             write_results(a.out, results)  # after every size: a later failure loses nothing
