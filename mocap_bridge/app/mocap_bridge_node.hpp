@@ -1,5 +1,6 @@
 #pragma once
-// MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writer;
+// MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writers (one
+// per vehicle in the cell of its position, dds::VehiclePoseWriters; one for all with cells off);
 // each tracked, mapped rigid body of a frame becomes one MocapPose sample in ENU (z up) with the
 // vehicle id from the body map and the PoseTracker's velocity (velocity_valid). Frames that do not
 // advance are dropped (a frozen stream goes silent); a frozen or jumping body is published with

@@ -1,6 +1,7 @@
 #pragma once
 // flock-sim: stands in for the hardware of N vehicles. It integrates one vehicle model per id
-// (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate and
+// (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate (a
+// writer per vehicle in the cell of its position, dds::VehiclePoseWriters, with spatial partitions) and
 // its VehicleStatus at 2 Hz, and applies the latest VelocityCommand of each id. A vehicle with no
 // command for command_timeout_s hovers, and lands after land_after_no_command_s; a command in mode LANDING makes it descend and land; an
 // EMERGENCY_STOP mission (or a command in mode EMERGENCY) stops it at once and drops it to the

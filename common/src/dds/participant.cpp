@@ -77,7 +77,7 @@ class Participant::DiscoveryListener final : public fdds::DomainParticipantListe
     const fdds::InstanceHandle_t handle(info.info.guid());
     if (info.status == Status::REMOVED_WRITER) {
       ownership_.remove(handle);
-    } else {
+    } else {  // DISCOVERED_WRITER, and CHANGED_QOS_WRITER: e.g. a state writer moving to another cell
       ownership_.set(handle, info.info.m_qos.m_partition.getNames());
     }
   }

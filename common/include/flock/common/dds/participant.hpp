@@ -3,7 +3,9 @@
 // the profile chooses the transport and discovery (loopback/SHM, LAN multicast, LAN unicast with
 // initial peers, Discovery Server client, UDP-only); the domain id and the swarm name (a DDS
 // partition on the one publisher and subscriber, or with ROS 2 names the topics' namespace) come
-// from flags. Types are registered without type information (docs/interop.md). Every create_* is checked, and
+// from flags; make_publisher / make_subscriber add publishers and subscribers of their own whose
+// partitions change at run time (spatial partitions, spatial.hpp). Types are registered without
+// type information (docs/interop.md). Every create_* is checked, and
 // teardown is delete_contained_entities() then delete_participant(). Writers and readers returned
 // here are handles owned by the participant: they are valid until the Participant is destroyed,
 // and reader callbacks stop before the destructor returns. Callbacks run on Fast DDS threads.
