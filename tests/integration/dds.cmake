@@ -20,6 +20,7 @@ set(FLOCK_DDS_IT_TESTS
   unseen_airframe:180
   swarm_beyond_ten:120
   spatial_cells:200
+  spatial_cells_traffic:120
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})
