@@ -19,6 +19,9 @@ namespace {
 double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 /// A second writer of our own id silences our velocity commands until it has been quiet this long.
 constexpr double kDuplicateHoldoffS = 1.0;
+/// With spatial partitions: an own pose source not in the cells this long after the first own pose
+/// is taken for a source that never will be (warned once).
+constexpr double kForeignPoseSourceS = 2.0;
 /// A figure of the status file that was not measured: null in its JSON.
 constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
@@ -182,14 +185,18 @@ void VehicleNode::on_writer_unmatched(bool state, const eprosima::fastrtps::rtps
 
 void VehicleNode::apply_cell_change() {
   std::optional<core::Cell> target;
+  bool whole_swarm = false;
   {
     std::lock_guard lock(mutex_);
-    if (!spatial_ || !cell_ || cell_ == applied_cell_) return;
+    if (!spatial_ || !cell_ || (cell_ == applied_cell_ && read_whole_swarm_ == applied_whole_swarm_)) return;
     target = cell_;
+    whole_swarm = read_whole_swarm_;
   }
   // Outside the lock: moving the subscriber may unmatch writers, whose callbacks take it.
   const dds::Naming naming = participant_->options().naming();
-  auto sub = neighbour_subscriber_->set_partitions(dds::block_partitions(naming, *target));
+  auto partitions = dds::block_partitions(naming, *target);
+  if (whole_swarm) partitions.push_back(dds::dds_partition(naming));
+  auto sub = neighbour_subscriber_->set_partitions(partitions);
   auto pub = sub ? state_writer_->set_cell(*target) : std::expected<bool, dds::DdsError>(std::unexpected(sub.error()));
   std::lock_guard lock(mutex_);
   cell_move_failed_ = !pub;
@@ -197,14 +204,17 @@ void VehicleNode::apply_cell_change() {
     if (warn_limit_.allow("cell")) log_->warn("cannot move to cell ({}, {}): {}", target->ix, target->iy, pub.error().message);
     return;
   }
-  if (applied_cell_) {
+  if (applied_cell_ && applied_cell_ != target) {
     ++cell_changes_;
     log_->debug("cell ({}, {}) -> ({}, {}): reading {}", applied_cell_->ix, applied_cell_->iy, target->ix, target->iy,
                 dds::cell_partition(naming, *target));
-  } else {
-    log_->debug("first cell ({}, {}): reading its 3 x 3 block and the leader", target->ix, target->iy);
+  } else if (!applied_cell_) {
+    log_->debug("first cell ({}, {}): reading its 3 x 3 block and the leader{}", target->ix, target->iy,
+                whole_swarm ? ", and the swarm partition until the own pose's source is known to publish in the cells" : "");
   }
+  if (applied_whole_swarm_ && !whole_swarm) log_->debug("the own pose's source publishes in the cells: reading only the block");
   applied_cell_ = target;
+  applied_whole_swarm_ = whole_swarm;
 }
 
 void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
@@ -222,9 +232,25 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     other_pose_writer_[p.id()] = info.publication_handle;
     return;
   }
+  const std::optional<bool> source_in_cells =
+      spatial_ ? participant_->writer_in_cells(info.publication_handle) : std::optional<bool>();
   {
     std::lock_guard lock(mutex_);
     own_pose_instance_ = info.instance_handle;
+    if (source_in_cells) own_pose_in_cells_ = source_in_cells;
+    // A pose writer of flock-sim or flock-mocap-bridge is announced before its first cell: so
+    // "not in the cells" is a foreign source only once it lasts (warned once, then kept quiet).
+    const double now_s = mono_now_s();
+    if (!first_own_pose_s_) first_own_pose_s_ = now_s;
+    if (own_pose_in_cells_ == std::optional<bool>(false) && !foreign_pose_source_ &&
+        now_s - *first_own_pose_s_ > kForeignPoseSourceS) {
+      foreign_pose_source_ = true;
+      log_->warn("the own pose comes from a writer that does not publish in the spatial partitions (a pose source "
+                 "other than flock-sim and flock-mocap-bridge?): reading the whole swarm partition '{}' as well, "
+                 "so traffic per agent is O(N) (docs/swarm.md, \"Spatial partitions\")",
+                 dds::dds_partition(participant_->options().naming()));
+    }
+    read_whole_swarm_ = own_pose_in_cells_ != std::optional<bool>(true);
   }
   if (auto bad = dds::validate(p, limits_)) {
     rejects_.reject("pose", p.id(), *bad);
@@ -653,6 +679,7 @@ void VehicleNode::write_status() {
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
   status_.set("spatial_partitions", spatial_ ? 1.0 : 0.0);
+  status_.set("reads_whole_swarm", read_whole_swarm_ ? 1.0 : 0.0);
   status_.set("sensing_radius_m", std::isfinite(sensing_radius_m_) ? sensing_radius_m_ : kNotMeasured);
   status_.set("cell_changes", static_cast<double>(cell_changes_));
   status_.set("cell_ix", applied_cell_ ? static_cast<double>(applied_cell_->ix) : kNotMeasured);
@@ -737,7 +764,8 @@ int VehicleNode::run(app::StopSignal& stop) {
     // Woken early by a pose the callback left to the loop: the due time is recomputed.
     const auto another_pose = [this, seen_seq] {
       std::lock_guard lock(mutex_);
-      return pose_seq_ != seen_seq || (cell_ != applied_cell_ && !cell_move_failed_);
+      return pose_seq_ != seen_seq ||
+             ((cell_ != applied_cell_ || read_whole_swarm_ != applied_whole_swarm_) && !cell_move_failed_);
     };
     const double wake_s = std::min(due_s, next_status);
     if (stop.wait_for(std::chrono::duration<double>(std::max(0.0, wake_s - mono_now_s())), another_pose)) break;

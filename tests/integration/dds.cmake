@@ -19,6 +19,7 @@ set(FLOCK_DDS_IT_TESTS
   swarm_interrupted:90
   unseen_airframe:180
   swarm_beyond_ten:120
+  foreign_pose_source:120
   spatial_cells:200
   spatial_cells_traffic:120
 )

@@ -22,11 +22,12 @@ std::string dds_type_name(std::string_view idl_type, const Naming& naming) {
 
 std::string dds_partition(const Naming& naming) { return naming.ros2 ? std::string() : naming.swarm; }
 
+std::string cell_partition_prefix(const Naming& naming) { return naming.swarm + ".c."; }
 std::string cell_partition(const Naming& naming, std::int64_t ix, std::int64_t iy) {
-  return naming.swarm + ".c." + std::to_string(ix) + "." + std::to_string(iy);
+  return cell_partition_prefix(naming) + std::to_string(ix) + "." + std::to_string(iy);
 }
 std::string leader_partition(const Naming& naming) { return naming.swarm + ".leader"; }
-std::string every_cell_partition(const Naming& naming) { return naming.swarm + ".c.*"; }
+std::string every_cell_partition(const Naming& naming) { return cell_partition_prefix(naming) + "*"; }
 
 std::expected<void, std::string> check_swarm_name(const Naming& naming) {
   const std::string& s = naming.swarm;

@@ -60,8 +60,8 @@ const char* policy_name(fdds::QosPolicyId_t id) {
 
 }  // namespace
 
-/// Learns each remote writer's vehicle partitions from discovery, and logs the participants that
-/// authentication refused. Access control has already checked those partitions against the
+/// Learns each remote writer's partitions from discovery (its vehicle partitions, and whether it
+/// publishes in the spatial cells), and logs the participants that authentication refused. Access control has already checked those partitions against the
 /// writer's signed permissions when its samples reach a reader (a writer it refuses is not matched).
 static std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& guid) {
   std::ostringstream out;
@@ -192,8 +192,11 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
       log->warn("security: the certificate of '{}' expires in {:.1f} days", options.security_enclave,
                 enclave->valid_for_s / 86400.0);
     log->info("security: enclave '{}' ({})", options.security_enclave, enclave->subject);
-    self->discovery_listener_ = std::make_unique<DiscoveryListener>(self->ownership_);
   }
+  // Every participant learns the remote writers' partitions: the owner check (security) and
+  // whether a vehicle's pose source publishes in the spatial cells (writer_in_cells).
+  if (!options.ros2_names) self->ownership_.set_cell_prefix(cell_partition_prefix(options.naming()));
+  self->discovery_listener_ = std::make_unique<DiscoveryListener>(self->ownership_);
   self->participant_ = factory->create_participant(options.domain_id, pqos, self->discovery_listener_.get(),
                                                    fdds::StatusMask::none());
   if (self->participant_ == nullptr) {
@@ -298,6 +301,10 @@ std::expected<PartitionedSubscriber*, DdsError> Participant::make_subscriber(con
   std::lock_guard lock(mutex_);
   own_subscribers_.push_back(std::move(s));
   return own_subscribers_.back().get();
+}
+
+std::optional<bool> Participant::writer_in_cells(const fdds::InstanceHandle_t& writer) const {
+  return ownership_.in_cells(writer);
 }
 
 detail::OwnerCheck Participant::owner_check(const std::string& topic) {

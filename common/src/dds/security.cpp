@@ -189,23 +189,31 @@ std::optional<std::uint32_t> parse_vehicle_partition(std::string_view partition)
 }
 
 void WriterOwnership::set(const Handle& writer, const std::vector<std::string>& partitions) {
-  std::vector<std::uint32_t> ids;
+  Seen seen;
   for (const auto& p : partitions) {
-    if (auto id = parse_vehicle_partition(p)) ids.push_back(*id);
+    if (auto id = parse_vehicle_partition(p)) seen.ids.push_back(*id);
+    if (!cell_prefix_.empty() && p.starts_with(cell_prefix_)) seen.in_cells = true;
   }
   std::lock_guard lock(mutex_);
-  ids_[writer] = std::move(ids);
+  writers_[writer] = std::move(seen);
 }
 
 void WriterOwnership::remove(const Handle& writer) {
   std::lock_guard lock(mutex_);
-  ids_.erase(writer);
+  writers_.erase(writer);
 }
 
 bool WriterOwnership::owns(const Handle& writer, std::uint32_t id) const {
   std::lock_guard lock(mutex_);
-  auto it = ids_.find(writer);
-  return it != ids_.end() && std::ranges::find(it->second, id) != it->second.end();
+  auto it = writers_.find(writer);
+  return it != writers_.end() && std::ranges::find(it->second.ids, id) != it->second.ids.end();
+}
+
+std::optional<bool> WriterOwnership::in_cells(const Handle& writer) const {
+  std::lock_guard lock(mutex_);
+  auto it = writers_.find(writer);
+  if (it == writers_.end()) return std::nullopt;
+  return it->second.in_cells;
 }
 
 }  // namespace flock::dds

@@ -27,6 +27,8 @@ std::string dds_partition(const Naming& naming);
 /// Spatial partitions (plain names only; docs/swarm.md "Spatial partitions"): the partition of
 /// cell (ix, iy), "<swarm>.c.<ix>.<iy>"; the leader's, "<swarm>.leader"; and "<swarm>.c.*", a
 /// writer pattern that matches every cell (flock-ctl inject reaches every agent with it).
+/// "<swarm>.c.": what every cell partition of the swarm starts with.
+std::string cell_partition_prefix(const Naming& naming);
 std::string cell_partition(const Naming& naming, std::int64_t ix, std::int64_t iy);
 std::string leader_partition(const Naming& naming);
 std::string every_cell_partition(const Naming& naming);

@@ -310,6 +310,10 @@ class Participant {
   int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
   bool secure() const { return !options_.security_enclave.empty(); }
+  /// Whether a remote writer publishes in a spatial cell of this swarm ("<swarm>.c.*"), from
+  /// discovery; nullopt for a writer not discovered (yet). A sample's writer is its
+  /// SampleInfo::publication_handle.
+  std::optional<bool> writer_in_cells(const fdds::InstanceHandle_t& writer) const;
 
  private:
   explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}

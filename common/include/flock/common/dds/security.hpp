@@ -51,19 +51,30 @@ void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos, 
 std::string vehicle_partition(std::uint32_t id);
 std::optional<std::uint32_t> parse_vehicle_partition(std::string_view partition);
 
-/// Which vehicle ids each remote writer may publish for, learnt from discovery (its "@v<N>"
-/// partitions). Thread-safe: discovery and reader callbacks run on different Fast DDS threads.
+/// What discovery says of each remote writer's partitions: which vehicle ids it may publish for
+/// (its "@v<N>" partitions, for the owner check of security), and whether it publishes in the
+/// swarm's spatial cells (a partition starting with cell_prefix, "<swarm>.c."; docs/swarm.md).
+/// Thread-safe: discovery and reader callbacks run on different Fast DDS threads.
 class WriterOwnership {
  public:
   using Handle = eprosima::fastrtps::rtps::InstanceHandle_t;
+  /// Before any set(): the prefix of the swarm's cell partitions (empty: none).
+  void set_cell_prefix(std::string prefix) { cell_prefix_ = std::move(prefix); }
   void set(const Handle& writer, const std::vector<std::string>& partitions);
   void remove(const Handle& writer);
   /// True if `writer` was seen in vehicle `id`'s partition.
   bool owns(const Handle& writer, std::uint32_t id) const;
+  /// Whether `writer` publishes in some cell partition; nullopt for a writer not (yet) discovered.
+  std::optional<bool> in_cells(const Handle& writer) const;
 
  private:
+  struct Seen {
+    std::vector<std::uint32_t> ids;
+    bool in_cells = false;
+  };
+  std::string cell_prefix_;
   mutable std::mutex mutex_;
-  std::map<Handle, std::vector<std::uint32_t>> ids_;
+  std::map<Handle, Seen> writers_;
 };
 
 }  // namespace flock::dds
