@@ -3,10 +3,10 @@
 # case, and the in-process runner's real-time factor, pinned to one core, 5 repetitions,
 # medians reported, the same steps in a portable build, the batch runner at scale, then the DDS
 # system benchmark: plain at 7, 20, 50 and 100 vehicles; with spatial partitions off and with
-# 1 m cells (traffic per agent against N); with and without DDS-Security at 7 and 20 (UDP only).
+# 2 m cells (traffic per agent against N); with and without DDS-Security at 7 and 20 (UDP only).
 # Writes into tests/bench/results/ (docs/performance.md and docs/security.md quote them):
 # controller.json and controller_portable_*.json (Google Benchmark JSON), runner_scale.json,
-# system_bench.json, system_bench_cells_off.json, system_bench_cells_1m.json,
+# system_bench.json, system_bench_cells_off.json, system_bench_cells_2m.json,
 # system_bench_udp.json and system_bench_secure.json. About 40 min on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,9 +36,9 @@ build/bin/bench_runner_scale --repetitions 3 --out $OUT/runner_scale.json
 # The DDS system benchmark: 7, 20, 50 and 100 vehicles as separate processes, 30 s each.
 bench=(/usr/bin/python3 tests/bench/system_bench.py build/bin)
 "${bench[@]}" --out "$OUT/system_bench.json"
-# Traffic per agent against N: spatial partitions off, and 1 m cells (docs/swarm.md, "Spatial partitions").
+# Traffic per agent against N: spatial partitions off, and 2 m cells (docs/swarm.md, "Spatial partitions").
 "${bench[@]}" --duration 20 --set dds.cell_size_m=0 --out "$OUT/system_bench_cells_off.json"
-"${bench[@]}" --duration 20 --set dds.cell_size_m=1 --out "$OUT/system_bench_cells_1m.json"
+"${bench[@]}" --duration 20 --set dds.cell_size_m=2 --out "$OUT/system_bench_cells_2m.json"
 # The cost of DDS-Security (docs/security.md, "Cost"): the same swarm on UDP only, plain and secure.
 "${bench[@]}" --sizes 7 20 --udp-only --out "$OUT/system_bench_udp.json"
 "${bench[@]}" --sizes 7 20 --secure --out "$OUT/system_bench_secure.json"
