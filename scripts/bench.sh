@@ -36,9 +36,10 @@ build/bin/bench_runner_scale --repetitions 3 --out $OUT/runner_scale.json
 # The DDS system benchmark: 7, 20, 50 and 100 vehicles as separate processes, 30 s each.
 bench=(/usr/bin/python3 tests/bench/system_bench.py build/bin)
 "${bench[@]}" --out "$OUT/system_bench.json"
-# Traffic per agent against N: spatial partitions off, and 2 m cells (docs/swarm.md, "Spatial partitions").
-"${bench[@]}" --duration 20 --set dds.cell_size_m=0 --out "$OUT/system_bench_cells_off.json"
-"${bench[@]}" --duration 20 --set dds.cell_size_m=2 --out "$OUT/system_bench_cells_2m.json"
+# Traffic per agent against N: spatial partitions off, and 2 m cells, at a fixed start density
+# (box 2.7·√N m: 12 m at 20 vehicles) (docs/swarm.md, "Spatial partitions").
+"${bench[@]}" --duration 20 --box-per-sqrt-n 2.7 --set dds.cell_size_m=0 --out "$OUT/system_bench_cells_off.json"
+"${bench[@]}" --duration 20 --box-per-sqrt-n 2.7 --set dds.cell_size_m=2 --out "$OUT/system_bench_cells_2m.json"
 # The cost of DDS-Security (docs/security.md, "Cost"): the same swarm on UDP only, plain and secure.
 "${bench[@]}" --sizes 7 20 --udp-only --out "$OUT/system_bench_udp.json"
 "${bench[@]}" --sizes 7 20 --secure --out "$OUT/system_bench_secure.json"

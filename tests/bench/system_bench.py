@@ -56,8 +56,9 @@ def proc_sample(pid):
         return None
 
 
-def bench_preset(n, tmp):
-    """paper-tuned with a start box wide enough for n vehicles at 0.6 m spacing."""
+def bench_preset(n, tmp, box_per_sqrt_n=0.9):
+    """paper-tuned with a start box of side box_per_sqrt_n * sqrt(n) m (at least 3 m; 0.9: wide
+    enough for n vehicles at 0.6 m spacing; a fixed factor keeps the start density fixed)."""
     lines = open(os.path.join(SRC, "config", "presets", "paper-tuned.conf")).read().splitlines()
     keep, section = [], ""
     for line in lines:
@@ -68,7 +69,7 @@ def bench_preset(n, tmp):
         if section == "scenario" and key in ("init_box_m", "init_min_spacing_m"):
             continue
         keep.append(line)
-    box = max(3.0, 0.9 * n ** 0.5)
+    box = max(3.0, box_per_sqrt_n * n ** 0.5)
     keep += ["", "[scenario]", f"init_box_m = {box:.2f}", "init_min_spacing_m = 0.6"]
     path = os.path.join(tmp, f"bench-{n}.conf")
     open(path, "w").write("\n".join(keep) + "\n")
@@ -92,9 +93,9 @@ def rx_counters(status_dir):
     return out
 
 
-def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False, sets=()):
+def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False, sets=(), box_per_sqrt_n=0.9):
     out_dir = os.path.join(tmp, f"swarm-{n}")
-    preset = bench_preset(n, tmp)
+    preset = bench_preset(n, tmp, box_per_sqrt_n)
     common = ["--domain", str(domain), "--log-level", "warn"]
     ds = None
     if server:
@@ -220,6 +221,7 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         "agent_rss_mb_max": max([a["rss_mb"] for a in agents], default=None),
         "agents_sampled": len(agents),
         "sets": list(sets),
+        "init_box_m": round(max(3.0, box_per_sqrt_n * n ** 0.5), 2),
         "rx_per_agent_median": {k.replace("_samples", "_samples_per_s").replace("_bytes", "_bytes_per_s"): median(v)
                                 for k, v in rx.items()},
         "rx_per_agent_max": {k.replace("_samples", "_samples_per_s").replace("_bytes", "_bytes_per_s"): max(v, default=None)
@@ -250,6 +252,8 @@ def main():
                     help="use a Discovery Server for swarms larger than this")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="SECTION.KEY=VALUE",
                     help="passed to flock-swarm, e.g. dds.cell_size_m=0 (spatial partitions off) or scenario.init_box_m=12")
+    ap.add_argument("--box-per-sqrt-n", type=float, default=0.9,
+                    help="start box side = this x sqrt(N) m (at least 3 m): a fixed start density")
     ap.add_argument("--out", default="system_bench.json")
     a = ap.parse_args()
     results = []
@@ -257,7 +261,7 @@ def main():
         for n in a.sizes:
             print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
             r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above and not (a.secure or a.udp_only),
-                         a.secure, a.udp_only, a.sets)
+                         a.secure, a.udp_only, a.sets, a.box_per_sqrt_n)
             print(json.dumps(r), flush=True)
             results.append(r)
             write_results(a.out, results)  # after every size: a later failure loses nothing
