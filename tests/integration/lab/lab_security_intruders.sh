@@ -47,10 +47,16 @@ done
 OP=(--security "$KS/enclaves/operator")
 COMMON_PLAIN=("${COMMON[@]}")
 COMMON+=("${OP[@]}")  # ctl (lib.sh) is the swarm's operator from here on
+# Every drone must fly its agent's commands (all at once off the hover rc at some moment): a pair
+# whose handshake was lost (an agent and flock-tello-bridge) leaves its drone hovering, then landed
+# by the bridge's link watchdog.
 (
   takeoff
   ctl start --wait-s 5 --expect-vehicles "$VEHICLES"
   wait_flying_commands 25
+  wait_for "all(sim.get('vehicle_%d_rc' % i, 'rc 0 0 0 0') != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1))" 20 \
+    "every drone flies its agent's commands"
+  check "'watchdog_land' not in log('tello-bridge')" "no drone was landed for want of commands"
 ) || {
   echo "KNOWN LIMIT: the secure lab never flew every vehicle (a lost DDS-Security handshake, Fast DDS 2.9); intruder checks not run"
   exit 77
