@@ -243,7 +243,16 @@ d4 = [min(dist(f[4], f[i]) for i in f if i != 4) for f in cutw if 4 in f]
 check(d4 and min(d4) >= 0.24, "they kept their distance from it: %.3f m at least (%d frames with it airborne)" % (min(d4) if d4 else float("nan"), len(d4)))
 rej = window(start4 + 15, kill)
 near = [min(dist(f[4], f[i]) for i in f if i != 4) for f in rej if 4 in f]
-check(rej and all(f.get(4, {}).get("mode") == "FLOCKING" for f in rej[-20:]), "agent 4 FLOCKING again after takeoff + start")
+# Agent 4 flocks in the last second before the leader's kill, except in frames where every
+# follower held at once: a loaded host now and then stalls every pose past pose_timeout_s (one
+# fresh-clone run: all vehicles, the leader too, in HOLD for one 50 ms frame), which is not agent
+# 4's doing.
+last = rej[-20:]
+def others_flock(f): return any(f.get(i, {}).get("mode") == "FLOCKING" for i in others)
+check(last and all(f.get(4, {}).get("mode") == "FLOCKING" or not others_flock(f) for f in last)
+      and sum(f.get(4, {}).get("mode") == "FLOCKING" for f in last) >= 0.8 * len(last),
+      "agent 4 FLOCKING again after takeoff + start (%d of the last %d frames; the others held in the rest)"
+      % (sum(f.get(4, {}).get("mode") == "FLOCKING" for f in last), len(last)))
 check(near and max(near[-20:]) <= 2.0 * s["desired_distance_m"],
       "agent 4 rejoined: nearest neighbour %.2f m (<= 2 d_des = %.2f m) before the leader's kill" % (max(near[-20:]) if near else float("nan"), 2 * s["desired_distance_m"]))
 held = window(kill + 1.5, restart)
