@@ -507,7 +507,7 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
                            : std::string("liveliness lost"),
                    known.latest_pose_position_m ? "pose" : "last state's position", obstacle_range_m_);
       }
-      if (!obstacle) {
+      if (core::known_on_ground(known)) {
         if (!o.on_ground) {
           o.on_ground = true;
           log_->info("vehicle {} is on the ground: no longer an obstacle", id);
@@ -515,6 +515,7 @@ std::optional<VehicleNode::Outgoing> VehicleNode::step_locked(double now_s, bool
         continue;
       }
       o.on_ground = false;
+      if (!obstacle) continue;  // airborne but beyond the obstacle range: it re-enters when it comes near
       others.push_back(*obstacle);
       continue;
     }

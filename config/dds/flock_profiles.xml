@@ -197,7 +197,13 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-    <!-- UavState: agents, leader -> agents, monitor; automatic liveliness, short lease -->
+    <!-- UavState: agents, leader -> agents, monitor. Liveliness MANUAL_BY_TOPIC with a short lease:
+         every state sample (one per control period) asserts it, so no separate liveliness traffic
+         flows while a vehicle writes; it expires when the control loop stops writing, not only when
+         the process dies. AUTOMATIC asserted every participant to every other one every 0.1 s
+         (O(N^2) reliable WLP messages: 1.0 of 3.9 % CPU per agent at 7 vehicles, docs/performance.md).
+         Readers request AUTOMATIC, which a MANUAL_BY_TOPIC writer satisfies, so foreign AUTOMATIC
+         writers still match. -->
     <data_writer profile_name="state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -209,9 +215,8 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>100000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
