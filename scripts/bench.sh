@@ -7,7 +7,7 @@
 # Writes into tests/bench/results/ (docs/performance.md and docs/security.md quote them):
 # controller.json and controller_portable_*.json (Google Benchmark JSON), runner_scale.json,
 # system_bench.json, system_bench_cells_off.json, system_bench_cells_2m.json,
-# system_bench_udp.json and system_bench_secure.json. About 40 min on 2 cores.
+# system_bench_udp.json, system_bench_secure.json and system_bench_shm.json. About 40 min on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -43,3 +43,5 @@ bench=(/usr/bin/python3 tests/bench/system_bench.py build/bin)
 # The cost of DDS-Security (docs/security.md, "Cost"): the same swarm on UDP only, plain and secure.
 "${bench[@]}" --sizes 7 20 --udp-only --out "$OUT/system_bench_udp.json"
 "${bench[@]}" --sizes 7 20 --secure --out "$OUT/system_bench_secure.json"
+# The shm profile (shared memory only: each local sample sent once, not over SHM and UDP both).
+"${bench[@]}" --sizes 7 20 --shm --out "$OUT/system_bench_shm.json"

@@ -60,6 +60,25 @@
         </builtin>
       </rtps>
     </participant>
+    <!-- One machine, Fast DDS processes only: shared memory for data AND discovery, no UDP socket at
+         all. With `loopback` (SHM + UDP) Fast DDS 2.9 sends every sample to a local reader over both
+         transports (the reader drops the second copy): measured with the UDP data ports blocked, a
+         loopback swarm flew on, on shared memory alone. This profile sends each sample once, which
+         cut an agent's CPU from 3.0 % to 2.0 % at 7 vehicles (docs/performance.md). Another vendor's
+         DDS cannot join it (use `loopback` or `udp_only` for that), and every process of the swarm,
+         flock-ctl and flock-view included, needs this same profile. -->
+    <participant profile_name="shm">
+      <rtps>
+        <userTransports><transport_id>shm</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+          <leaseDuration><sec>2</sec></leaseDuration>
+          <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
     <!-- A LAN with working multicast: SPDP multicast discovery on every interface; SHM between processes of one host, UDP between hosts. -->
     <participant profile_name="lan_multicast">
       <rtps>

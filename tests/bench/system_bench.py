@@ -93,7 +93,8 @@ def rx_counters(status_dir):
     return out
 
 
-def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False, sets=(), box_per_sqrt_n=0.9):
+def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=False, sets=(), box_per_sqrt_n=0.9,
+             shm=False):
     out_dir = os.path.join(tmp, f"swarm-{n}")
     preset = bench_preset(n, tmp, box_per_sqrt_n)
     common = ["--domain", str(domain), "--log-level", "warn"]
@@ -109,6 +110,8 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
     swarm_extra = ["--secure"] if secure else []
     if secure or udp_only:
         common += ["--dds-profile", "udp_only"]
+    elif shm:
+        common += ["--dds-profile", "shm"]
     swarm = subprocess.Popen([os.path.join(bin_dir, "flock-swarm"), "--vehicles", str(n), "--preset", preset,
                               "--duration", str(duration), "--out", out_dir, "--no-plot", "--start-timeout-s", "120",
                               "--swarm", "bench"] + swarm_extra + [a for kv in sets for a in ("--set", kv)] + common, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -197,7 +200,8 @@ def run_size(bin_dir, n, duration, domain, tmp, server, secure=False, udp_only=F
         "agent_processes": n - 1,
         "discovery": "discovery server" if server else "simple (loopback profile)",
         "secure": secure,
-        "transport": "UDP only" if secure or udp_only else "shared memory",
+        "transport": "UDP only" if secure or udp_only else ("shared memory only (shm profile)" if shm
+                                                           else "shared memory and UDP (loopback profile)"),
         "dt_s": summary.get("dt_s"),
         "duration_s": duration,
         "latency_us_p50": summary.get("latency_us_p50"),
@@ -248,6 +252,7 @@ def main():
     ap.add_argument("--domain", type=int, default=140)
     ap.add_argument("--secure", action="store_true", help="DDS-Security (flock-swarm --secure, udp_only profile)")
     ap.add_argument("--udp-only", action="store_true", help="the udp_only profile (the plain baseline of --secure)")
+    ap.add_argument("--shm", action="store_true", help="the shm profile (shared memory only, no UDP; simple discovery over SHM)")
     ap.add_argument("--server-above", type=int, default=30,
                     help="use a Discovery Server for swarms larger than this")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="SECTION.KEY=VALUE",
@@ -260,8 +265,9 @@ def main():
     with tempfile.TemporaryDirectory(prefix="flock-bench-") as tmp:
         for n in a.sizes:
             print(f"swarm of {n} vehicles ({n - 1} agent processes) for {a.duration:.0f} s ...", flush=True)
-            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp, n > a.server_above and not (a.secure or a.udp_only),
-                         a.secure, a.udp_only, a.sets, a.box_per_sqrt_n)
+            r = run_size(a.bin_dir, n, a.duration, a.domain, tmp,
+                         n > a.server_above and not (a.secure or a.udp_only or a.shm),
+                         a.secure, a.udp_only, a.sets, a.box_per_sqrt_n, a.shm)
             print(json.dumps(r), flush=True)
             results.append(r)
             write_results(a.out, results)  # after every size: a later failure loses nothing

@@ -22,6 +22,7 @@ set(FLOCK_DDS_IT_TESTS
   foreign_pose_source:120
   spatial_cells:200
   spatial_cells_traffic:120
+  shm_profile:120
 )
 
 foreach(entry ${FLOCK_DDS_IT_TESTS})

@@ -12,8 +12,9 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--domain", o.domain_id, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--swarm", o.swarm, "Swarm name (DDS partition)")->capture_default_str();
   app.add_option("--dds-profile", o.profile,
-                 "Participant profile: loopback, loopback_discovery_client, lan_multicast, lan_unicast, "
-                 "discovery_client, udp_only, udp_only_discovery_client")
+                 "Participant profile: loopback, shm (one host, Fast DDS only: shared memory, no UDP), "
+                 "loopback_discovery_client, lan_multicast, lan_unicast, discovery_client, udp_only, "
+                 "udp_only_discovery_client")
       ->capture_default_str();
   app.add_option("--dds-profiles-file", o.profiles_file,
                  "Fast DDS XML profiles file (default: $FLOCK_DDS_PROFILES or config/dds/flock_profiles.xml)");
