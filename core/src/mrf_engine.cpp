@@ -29,7 +29,6 @@ MrfEngine::MrfEngine(const MrfParams& params, std::vector<Vec3> candidates)
     : params_(params), candidates_(std::move(candidates)) {
   // Every per-candidate array is padded to a multiple of kPad rows with zero inputs that are never
   // allowed, so Eigen's vector loops run without a scalar tail (the tail's scalar exp dominated).
-  constexpr Eigen::Index kPad = 8;
   const auto n_real = static_cast<Eigen::Index>(candidates_.size());
   const Eigen::Index n_c = (n_real + kPad - 1) / kPad * kPad;
   padded_count_ = static_cast<int>(n_c);
@@ -42,15 +41,11 @@ MrfEngine::MrfEngine(const MrfParams& params, std::vector<Vec3> candidates)
     real_mask_(c) = 1.0;
   }
   input_magnitude_cost_ = input_magnitude_cost(params, padded_norms_);
-  // Offsets between two vehicles' predicted positions that come from the inputs alone:
-  // offset(x, y) = t_p²/2 · (u_x − u_y), per axis. They are the same for every pair and step.
+  // A label's predicted position is the vehicle's base p + v·t_p plus t_p²/2·u, the same offset
+  // for every vehicle and step (pair_energies takes two positions' difference from these).
   const double half_tp2 = 0.5 * params.horizon_s * params.horizon_s;
-  const Eigen::ArrayXd ux = half_tp2 * padded_candidates_.col(0).array();
-  const Eigen::ArrayXd uy = half_tp2 * padded_candidates_.col(1).array();
-  const Eigen::ArrayXd uz = half_tp2 * padded_candidates_.col(2).array();
-  offset_x_m_ = (ux.replicate(1, n_c) - ux.transpose().replicate(n_c, 1)).cast<float>();
-  offset_y_m_ = (uy.replicate(1, n_c) - uy.transpose().replicate(n_c, 1)).cast<float>();
-  offset_z_m_ = (uz.replicate(1, n_c) - uz.transpose().replicate(n_c, 1)).cast<float>();
+  input_offset_m_ = half_tp2 * padded_candidates_.array();
+  input_offset_f_m_ = input_offset_m_.cast<float>();
 }
 
 Eigen::ArrayXd MrfEngine::belief(int node) const {
@@ -160,8 +155,8 @@ void MrfEngine::unary_energies(const VehicleState& s, const LeaderNode& leader, 
   nd.unary += w.leader_separation + alignment_from_angle(w.leader_angle_rad, alignment_rate_per_rad(k, nd.speed_mps));
 }
 
-/// Pair energies of every follower pair, computed once per step into the workspace, column by
-/// column free of per-element modulo (a dynamic replicate() once cost more than every exp).
+/// Pair energies of every follower pair, computed once per step into the workspace in one fused
+/// pass per pair (pair_table): no n_c × n_c temporaries, and per-label inputs only (the lanes).
 /// Single precision: |Ψ| is O(10) and label differences O(1e-2), far above float resolution, and
 /// it doubles the vector width of the exp-heavy loop.
 void MrfEngine::pair_energies() const {
@@ -173,45 +168,90 @@ void MrfEngine::pair_energies() const {
     w.fwd.resize(n_pairs);
     w.bwd.resize(n_pairs);
   }
-  if (static_cast<int>(w.heading_f.size()) < n_nodes) {
-    w.heading_f.resize(n_nodes);
-    w.row_rate.resize(n_nodes);
-    w.col_rate.resize(n_nodes);
-    w.still.resize(n_nodes);
+  if (static_cast<int>(w.lanes.size()) < n_nodes) {
+    w.lanes.resize(n_nodes);
     w.q_f.resize(n_nodes);
   }
   const PairPotential<float> k(params_);
   for (int a = 0; a < n_nodes; ++a) {
     const Node& nd = w.nodes[a];
-    w.heading_f[a] = nd.heading.cast<float>();
-    const Eigen::ArrayXf rate = alignment_rate_per_rad(k, nd.speed_mps.cast<float>());
-    w.row_rate[a].resize(n_c, n_c);
-    w.col_rate[a].resize(n_c, n_c);
-    for (int y = 0; y < n_c; ++y) {
-      w.row_rate[a].col(y) = rate;
-      w.col_rate[a].col(y).setConstant(rate(y));
-    }
-    w.still[a] = nd.speed_mps < kTinyNorm;
+    Eigen::ArrayXXf& lanes = w.lanes[a];
+    lanes.resize(n_c, kLaneCount);
+    lanes.leftCols<3>() = nd.heading.array().cast<float>();
+    lanes.col(kRate) = alignment_rate_per_rad(k, nd.speed_mps.cast<float>());
+    // A label at (nearly) zero speed has no heading: its angle to any other is 0 (cos ≥ 1).
+    for (int c = 0; c < n_c; ++c) lanes(c, kCosFloor) = nd.speed_mps(c) < kTinyNorm ? 1.0f : -2.0f;
     w.q_f[a] = nd.q.cast<float>().matrix();
   }
   for (int a = 0; a < n_nodes; ++a) {
     for (int b = a + 1; b < n_nodes; ++b) {
-      const Eigen::Vector3f dc =
-          (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose().cast<float>();
-      if (params_.dimension == 3)
-        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() +
-                    (offset_z_m_ + dc.z()).square()).sqrt();
-      else
-        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() + dc.z() * dc.z()).sqrt();
-      separation_energy(k, w.dist_m, w.separation);
-      w.cosang.matrix().noalias() = w.heading_f[a].lazyProduct(w.heading_f[b].transpose());
-      for (int c = 0; c < n_c; ++c) {
-        if (w.still[a](c)) w.cosang.row(c).setOnes();
-        if (w.still[b](c)) w.cosang.col(c).setOnes();
-      }
-      detail::fast_acos(w.cosang, w.angle_rad);  // clamps |cos| ≤ 1 itself
-      w.fwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.row_rate[a]);
-      w.bwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.col_rate[b]);
+      const Vec3 base_offset_m = (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose();
+      Eigen::ArrayXXf& fwd = w.fwd[pair_index(a, b)];
+      Eigen::ArrayXXf& bwd = w.bwd[pair_index(a, b)];
+      fwd.resize(n_c, n_c);
+      bwd.resize(n_c, n_c);
+      if (params_.dimension == 3) pair_table<true>(k, a, b, base_offset_m, fwd, bwd);
+      else pair_table<false>(k, a, b, base_offset_m, fwd, bwd);
+    }
+  }
+}
+
+/// One block of W labels x of pair_table (inlined there, as is everything it calls).
+template <int W, bool kThreeD>
+__attribute__((always_inline, flatten)) inline void MrfEngine::pair_block(const PairPotential<float>& k, const float* lanes_a, const float* offset_f, int n_c,
+                           int x, const LabelB& lb, float* fwd, float* bwd) {
+  using Block = Eigen::Array<float, W, 1>;
+  auto lane = [&](const float* base, int l) { return Eigen::Map<const Block>(base + l * n_c + x); };
+  Block dist_m;
+  if constexpr (kThreeD)
+    dist_m = ((lane(offset_f, 0) + lb.rest_m.x()).square() + (lane(offset_f, 1) + lb.rest_m.y()).square() +
+              (lane(offset_f, 2) + lb.rest_m.z()).square()).sqrt();
+  else
+    dist_m = ((lane(offset_f, 0) + lb.rest_m.x()).square() + (lane(offset_f, 1) + lb.rest_m.y()).square() +
+              lb.rest_m.z() * lb.rest_m.z()).sqrt();
+  Block separation;
+  separation_energy(k, dist_m, separation);
+  Block cosang = lane(lanes_a, kHeadingX) * lb.heading.x() + lane(lanes_a, kHeadingY) * lb.heading.y() +
+                 lane(lanes_a, kHeadingZ) * lb.heading.z();
+  cosang = cosang.max(lane(lanes_a, kCosFloor)).max(lb.cos_floor);
+  Block angle_rad;
+  detail::fast_acos(cosang, angle_rad);  // clamps |cos| ≤ 1 itself
+  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(lanes_a, kRate));
+  Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad);
+}
+
+/// The tables of one pair a < b, column y (b's label) by column, W of a's labels x at a time:
+///   d = |p_a(x) − p_b(y)|,  fwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_a(x)),
+///   θ = ∠(v_a'(x), v_b'(y)),  bwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_b(y)),
+/// by the templates of potentials.hpp on fixed-size arrays of W floats (one vector register at
+/// the ISA's packet width). p_a(x) − p_b(y) = offset(x) + (base_a − base_b − offset(y)), the
+/// second term in double, so that two positions far from the origin lose no float precision.
+/// Flattened: every template it calls inlined, so the loop holds its constants in registers.
+template <bool kThreeD>
+__attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& k_in, int a, int b, const Vec3& base_offset_m,
+                           Eigen::ArrayXXf& fwd, Eigen::ArrayXXf& bwd) const {
+  const PairPotential<float> k = k_in;  // a local copy: the tables' stores cannot alias it
+  constexpr int kPacket = Eigen::internal::packet_traits<float>::size;
+  static_assert(kPacket % kPad == 0 || kPad % kPacket == 0, "label blocks tile the padded labels");
+  const int n_c = padded_count_;
+  const float* lanes_a = ws_.lanes[a].data();
+  const auto& lanes_b = ws_.lanes[b];
+  const float* offset_f = input_offset_f_m_.data();
+  for (int y = 0; y < n_c; ++y) {
+    LabelB lb;
+    const Vec3 rest_m = base_offset_m - input_offset_m_.row(y).matrix().transpose();
+    lb.rest_m = rest_m.cast<float>();
+    for (int i = 0; i < 3; ++i) lb.heading(i) = lanes_b(y, i);
+    lb.rate_per_rad = lanes_b(y, kRate);
+    lb.cos_floor = lanes_b(y, kCosFloor);
+    float* f = fwd.col(y).data();
+    float* g = bwd.col(y).data();
+    int x = 0;
+    if constexpr (kPacket > kPad) {
+      for (; x + kPacket <= n_c; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
+      for (; x < n_c; x += kPad) pair_block<kPad, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
+    } else {
+      for (; x < n_c; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
     }
   }
 }

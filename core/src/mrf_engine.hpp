@@ -6,6 +6,7 @@
 
 #include "flock/core/controller.hpp"
 #include "flock/core/mrf_params.hpp"
+#include "flock/core/potentials.hpp"
 
 #include <Eigen/Core>
 
@@ -53,10 +54,7 @@ class MrfEngine {
     // Pair tables, single precision (see pair_energies): for a < b, fwd is node a's energy for
     // its label x against b's label y, bwd is node b's energy for y against x.
     std::vector<Eigen::ArrayXXf> fwd, bwd;
-    std::vector<Eigen::MatrixX3f> heading_f;
-    std::vector<Eigen::ArrayXXf> row_rate, col_rate;  // |v'|·t_p/k_l along rows / columns
-    std::vector<Eigen::ArrayX<bool>> still;
-    Eigen::ArrayXXf dist_m, separation, cosang, angle_rad;
+    std::vector<Eigen::ArrayXXf> lanes;  // per node, C × kLaneCount: what pair_table reads per label
     std::vector<Eigen::VectorXf> q_f;
     Eigen::VectorXf partial;
     Eigen::ArrayXd energy, q_new;
@@ -72,16 +70,35 @@ class MrfEngine {
   void mean_field(ControlOutput& out) const;
   void choose(const VehicleState& self, double dt_s, ControlOutput& out) const;
 
+  // pair_energies' kernel. The lanes of a node (Workspace::lanes), one column each:
+  enum Lane : int { kHeadingX, kHeadingY, kHeadingZ, kRate /* |v'|·t_p/k_l */, kCosFloor /* 1 at |v'| ≈ 0, else −2 */,
+                    kLaneCount };
+  /// Node b's label y as one block of node a's labels meets it.
+  struct LabelB {
+    Eigen::Vector3f rest_m;   // base_a − base_b − offset(y)
+    Eigen::Vector3f heading;  // unit v_b'(y)
+    float rate_per_rad = 0.0f;
+    float cos_floor = -2.0f;
+  };
+  template <bool kThreeD>
+  void pair_table(const PairPotential<float>& k, int a, int b, const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
+                  Eigen::ArrayXXf& bwd) const;
+  template <int W, bool kThreeD>
+  static void pair_block(const PairPotential<float>& k, const float* lanes_a, const float* offset_f, int n_c, int x,
+                         const LabelB& lb, float* fwd, float* bwd);
+
   int pair_index(int a, int b) const { return a * ws_.node_count - a * (a + 1) / 2 + (b - a - 1); }
 
   MrfParams params_;
   std::vector<Vec3> candidates_;
-  int padded_count_ = 0;                                  // candidates rounded up to 8
+  static constexpr int kPad = 8;
+  int padded_count_ = 0;                                  // candidates rounded up to kPad
   Eigen::MatrixX3d padded_candidates_;                    // padded_count_ × 3, pads are zero
   Eigen::ArrayXd padded_norms_;                           // |u| per padded candidate
   Eigen::ArrayXd real_mask_;                              // 1 for real candidates, 0 for pads
   Eigen::ArrayXd input_magnitude_cost_;                   // exp(|u|/k_c) per candidate
-  Eigen::ArrayXXf offset_x_m_, offset_y_m_, offset_z_m_;  // t_p²/2·(u_x − u_y) per axis
+  Eigen::ArrayX3d input_offset_m_;                        // t_p²/2·u per padded candidate
+  Eigen::ArrayX3f input_offset_f_m_;                      // the same in float
   mutable Workspace ws_;                                  // see MrfController's threading contract
 };
 

@@ -37,10 +37,12 @@ struct Divisor<float> {
   auto divide(const T& x) const { return x * inverse; }
 };
 
-/// exp of a scalar (std::exp) or, elementwise, of an Eigen array expression (a lazy expression).
+/// exp of a scalar (std::exp) or, elementwise, of an Eigen array expression (a lazy expression):
+/// Eigen's exp in double, detail::fast_exp (within 2 ulp of std::exp) in float.
 template <typename T>
 auto exp_of(const T& x) {
   if constexpr (std::is_arithmetic_v<T>) return std::exp(x);
+  else if constexpr (std::is_same_v<typename T::Scalar, float>) return detail::fast_exp(x);
   else return x.exp();
 }
 }  // namespace detail
@@ -83,7 +85,7 @@ S separation_energy(const PairPotential<S>& k, S distance_m) {
 /// The same elementwise into `out` (a plain array distinct from `distance_m`), branch-free so
 /// Eigen vectorises it: out = Ψ_a + [d < 2·r_coll]·(penalty − Ψ_a).
 template <typename S, typename ArrayT>
-void separation_energy(const PairPotential<S>& k, const ArrayT& distance_m, ArrayT& out) {
+inline void separation_energy(const PairPotential<S>& k, const ArrayT& distance_m, ArrayT& out) {
   out = attraction_repulsion(k, distance_m);
   out += detail::step_below(distance_m, k.min_gap_m) * (k.collision_penalty - out);
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <numbers>
+#include <type_traits>
 
 namespace flock::core::detail {
 
@@ -20,7 +21,7 @@ auto step_below(const Eigen::ArrayBase<Derived>& x, typename Derived::Scalar edg
 /// writes into `out` without temporaries; std::acos is scalar and dominated the pair-energy cost.
 /// `x` and `out` must be distinct plain arrays of the same shape.
 template <typename ArrayT>
-void fast_acos(const ArrayT& x, ArrayT& out) {
+inline void fast_acos(const ArrayT& x, ArrayT& out) {
   using S = typename ArrayT::Scalar;
   out = x.abs().min(S(1));
   out = (S(1) - out).sqrt() *
@@ -29,4 +30,55 @@ void fast_acos(const ArrayT& x, ArrayT& out) {
   out += step_below(x, S(0)) * (S(std::numbers::pi) - S(2) * out);
 }
 
+/// exp(x) in float, elementwise, as an Eigen functor (FastExpOp) with a packet path: Cephes' expf
+/// (the range reduction x = n·ln2 + r, |r| ≤ ln2/2, in two parts, and its degree-7 polynomial,
+/// within 2 ulp of std::exp) with 2^n made by shifting n into the exponent field; the argument
+/// is first clamped to [−86, 88], so 2^n stays a normal float (exp(−86) ≈ 4e-38 stands for
+/// anything smaller, exp(88) ≈ 1.7e38 for anything larger). Eigen's own float exp takes about
+/// three times the instructions (a ldexp safe over every exponent, and its own clamps); four of
+/// these per candidate pair dominated the pair tables.
+struct FastExpOp {
+  template <typename Packet>
+  Packet packetOp(const Packet& x_in) const {
+    namespace ei = Eigen::internal;
+    using PacketI = typename ei::unpacket_traits<Packet>::integer_packet;
+    const Packet x = ei::pmin(ei::pmax(x_in, ei::pset1<Packet>(-86.0f)), ei::pset1<Packet>(88.0f));
+    // t = x·log2(e) + 1.5·2^23 + 127 rounds n = round(x·log2(e)) into t's low mantissa bits, and
+    // n + 127 (the biased exponent of 2^n, in [3, 254]) into bits 0–8 of t's bit pattern.
+    const Packet magic = ei::pset1<Packet>(12582912.0f + 127.0f);
+    const Packet t = ei::pmadd(x, ei::pset1<Packet>(1.44269504088896341f), magic);
+    const Packet n = ei::psub(t, magic);
+    Packet r = ei::pmadd(n, ei::pset1<Packet>(-0.693359375f), x);  // ln2 = 0.693359375 − 2.12194440e-4
+    r = ei::pmadd(n, ei::pset1<Packet>(2.12194440e-4f), r);
+    Packet y = ei::pset1<Packet>(1.9875691500e-4f);
+    y = ei::pmadd(y, r, ei::pset1<Packet>(1.3981999507e-3f));
+    y = ei::pmadd(y, r, ei::pset1<Packet>(8.3334519073e-3f));
+    y = ei::pmadd(y, r, ei::pset1<Packet>(4.1665795894e-2f));
+    y = ei::pmadd(y, r, ei::pset1<Packet>(1.6666665459e-1f));
+    y = ei::pmadd(y, r, ei::pset1<Packet>(5.0000001201e-1f));
+    y = ei::padd(ei::pmadd(y, ei::pmul(r, r), r), ei::pset1<Packet>(1.0f));
+    const Packet two_n = ei::preinterpret<Packet>(ei::plogical_shift_left<23>(ei::preinterpret<PacketI>(t)));
+    return ei::pmul(y, two_n);
+  }
+  /// One value, through the packet path (one implementation).
+  float operator()(float x) const {
+    using Packet = Eigen::internal::packet_traits<float>::type;
+    return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<Packet>(x)));
+  }
+};
+
+/// exp of a float array expression by FastExpOp (a lazy expression).
+template <typename Derived>
+auto fast_exp(const Eigen::ArrayBase<Derived>& x) {
+  static_assert(std::is_same_v<typename Derived::Scalar, float>, "FastExpOp is single precision");
+  return x.unaryExpr(FastExpOp{});
+}
+
 }  // namespace flock::core::detail
+
+namespace Eigen::internal {
+template <>
+struct functor_traits<flock::core::detail::FastExpOp> {
+  enum { Cost = 20 * NumTraits<float>::MulCost, PacketAccess = packet_traits<float>::Vectorizable };
+};
+}  // namespace Eigen::internal
