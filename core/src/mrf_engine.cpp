@@ -67,7 +67,7 @@ ControlOutput MrfEngine::step(const VehicleState& self, std::span<const VehicleS
     Node& nd = ws_.nodes[a];
     predict_candidates(*ws_.members[a], nd);
     unary_energies(*ws_.members[a], leader_node, nd);
-    nd.q = nd.allowed / nd.allowed.sum();
+    gather_live(nd);
   }
   pair_energies();
   mean_field(out);
@@ -120,6 +120,25 @@ void MrfEngine::predict_candidates(const VehicleState& s, Node& nd) const {
   }
 }
 
+/// The node's allowed labels in order, padded with refused ones (Q = 0) to a multiple of kPad:
+/// the labels the pair tables and the mean-field sweeps work on. A refused label's Q is 0, so
+/// it adds nothing to a neighbour's energy, and its own energy is never read: leaving them out
+/// changes no allowed label's energy, and in flight about half the candidates are refused
+/// (|v'| > v_max), which the tables' cost, quadratic in the labels, pays twice.
+void MrfEngine::gather_live(Node& nd) const {
+  nd.live.clear();
+  for (int c = 0; c < padded_count_; ++c)
+    if (nd.allowed(c) > 0.0) nd.live.push_back(c);
+  const int m = static_cast<int>(nd.live.size());
+  const int m_pad = (m + kPad - 1) / kPad * kPad;
+  nd.live_unary.setZero(m_pad);
+  nd.live_q.setZero(m_pad);
+  for (int r = 0; r < m; ++r) {
+    nd.live_unary(r) = nd.unary(nd.live[r]);
+    nd.live_q(r) = 1.0 / m;
+  }
+}
+
 /// Unary energy per candidate: Ψ_acc(u, u_last) + Ψ_vel(v', v_l), plus the leader pair
 /// Ψ_a (or the collision penalty) + Ψ_align(v', v_l') against its single label (Q_leader = 1).
 void MrfEngine::unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const {
@@ -160,7 +179,6 @@ void MrfEngine::unary_energies(const VehicleState& s, const LeaderNode& leader, 
 /// Single precision: |Ψ| is O(10) and label differences O(1e-2), far above float resolution, and
 /// it doubles the vector width of the exp-heavy loop.
 void MrfEngine::pair_energies() const {
-  const int n_c = padded_count_;
   const int n_nodes = ws_.node_count;
   Workspace& w = ws_;
   const int n_pairs = n_nodes * (n_nodes - 1) / 2;
@@ -175,21 +193,29 @@ void MrfEngine::pair_energies() const {
   const PairPotential<float> k(params_);
   for (int a = 0; a < n_nodes; ++a) {
     const Node& nd = w.nodes[a];
+    const auto m_pad = nd.live_q.size();
     Eigen::ArrayXXf& lanes = w.lanes[a];
-    lanes.resize(n_c, kLaneCount);
-    lanes.leftCols<3>() = nd.heading.array().cast<float>();
-    lanes.col(kRate) = alignment_rate_per_rad(k, nd.speed_mps.cast<float>());
-    // A label at (nearly) zero speed has no heading: its angle to any other is 0 (cos ≥ 1).
-    for (int c = 0; c < n_c; ++c) lanes(c, kCosFloor) = nd.speed_mps(c) < kTinyNorm ? 1.0f : -2.0f;
-    w.q_f[a] = nd.q.cast<float>().matrix();
+    lanes.setZero(m_pad, kLaneCount);
+    lanes.col(kCosFloor).setConstant(-2.0f);
+    for (std::size_t r = 0; r < nd.live.size(); ++r) {
+      const int c = nd.live[r];
+      for (int i = 0; i < 3; ++i) {
+        lanes(r, kHeadingX + i) = static_cast<float>(nd.heading(c, i));
+        lanes(r, kOffsetX + i) = input_offset_f_m_(c, i);
+      }
+      lanes(r, kRate) = alignment_rate_per_rad(k, static_cast<float>(nd.speed_mps(c)));
+      // A label at (nearly) zero speed has no heading: its angle to any other is 0 (cos ≥ 1).
+      lanes(r, kCosFloor) = nd.speed_mps(c) < kTinyNorm ? 1.0f : -2.0f;
+    }
+    w.q_f[a] = nd.live_q.cast<float>().matrix();
   }
   for (int a = 0; a < n_nodes; ++a) {
     for (int b = a + 1; b < n_nodes; ++b) {
       const Vec3 base_offset_m = (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose();
       Eigen::ArrayXXf& fwd = w.fwd[pair_index(a, b)];
       Eigen::ArrayXXf& bwd = w.bwd[pair_index(a, b)];
-      fwd.resize(n_c, n_c);
-      bwd.resize(n_c, n_c);
+      fwd.resize(w.nodes[a].live_q.size(), w.nodes[b].live_q.size());
+      bwd.resize(fwd.rows(), fwd.cols());
       if (params_.dimension == 3) pair_table<true>(k, a, b, base_offset_m, fwd, bwd);
       else pair_table<false>(k, a, b, base_offset_m, fwd, bwd);
     }
@@ -198,60 +224,66 @@ void MrfEngine::pair_energies() const {
 
 /// One block of W labels x of pair_table (inlined there, as is everything it calls).
 template <int W, bool kThreeD>
-__attribute__((always_inline, flatten)) inline void MrfEngine::pair_block(const PairPotential<float>& k, const float* lanes_a, const float* offset_f, int n_c,
-                           int x, const LabelB& lb, float* fwd, float* bwd) {
+__attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPotential<float>& k, const float* lanes_a,
+                                                                 int rows_a, int x, const LabelB& lb, float* fwd,
+                                                                 float* bwd) {
   using Block = Eigen::Array<float, W, 1>;
-  auto lane = [&](const float* base, int l) { return Eigen::Map<const Block>(base + l * n_c + x); };
+  auto lane = [&](int l) { return Eigen::Map<const Block>(lanes_a + l * rows_a + x); };
   Block dist_m;
   if constexpr (kThreeD)
-    dist_m = ((lane(offset_f, 0) + lb.rest_m.x()).square() + (lane(offset_f, 1) + lb.rest_m.y()).square() +
-              (lane(offset_f, 2) + lb.rest_m.z()).square()).sqrt();
-  else
-    dist_m = ((lane(offset_f, 0) + lb.rest_m.x()).square() + (lane(offset_f, 1) + lb.rest_m.y()).square() +
+    dist_m = ((lane(kOffsetX) + lb.rest_m.x()).square() + (lane(kOffsetY) + lb.rest_m.y()).square() +
+              (lane(kOffsetZ) + lb.rest_m.z()).square()).sqrt();
+  else  // the candidates' z is 0
+    dist_m = ((lane(kOffsetX) + lb.rest_m.x()).square() + (lane(kOffsetY) + lb.rest_m.y()).square() +
               lb.rest_m.z() * lb.rest_m.z()).sqrt();
   Block separation;
   separation_energy(k, dist_m, separation);
-  Block cosang = lane(lanes_a, kHeadingX) * lb.heading.x() + lane(lanes_a, kHeadingY) * lb.heading.y() +
-                 lane(lanes_a, kHeadingZ) * lb.heading.z();
-  cosang = cosang.max(lane(lanes_a, kCosFloor)).max(lb.cos_floor);
+  Block cosang = lane(kHeadingX) * lb.heading.x() + lane(kHeadingY) * lb.heading.y() + lane(kHeadingZ) * lb.heading.z();
+  cosang = cosang.max(lane(kCosFloor)).max(lb.cos_floor);
   Block angle_rad;
   detail::fast_acos(cosang, angle_rad);  // clamps |cos| ≤ 1 itself
-  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(lanes_a, kRate));
+  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(kRate));
   Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad);
 }
 
-/// The tables of one pair a < b, column y (b's label) by column, W of a's labels x at a time:
+/// The tables of one pair a < b over their live labels, column y (b's label) by column, W of
+/// a's labels x at a time:
 ///   d = |p_a(x) − p_b(y)|,  fwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_a(x)),
 ///   θ = ∠(v_a'(x), v_b'(y)),  bwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_b(y)),
 /// by the templates of potentials.hpp on fixed-size arrays of W floats (one vector register at
-/// the ISA's packet width). p_a(x) − p_b(y) = offset(x) + (base_a − base_b − offset(y)), the
-/// second term in double, so that two positions far from the origin lose no float precision.
-/// Flattened: every template it calls inlined, so the loop holds its constants in registers.
+/// the ISA's packet width, 8 for the last block if that is narrower). p_a(x) − p_b(y) =
+/// offset(x) + (base_a − base_b − offset(y)), the second term in double, so that two positions
+/// far from the origin lose no float precision. Flattened: every template it calls inlined, so
+/// the loop keeps its constants in registers.
 template <bool kThreeD>
-__attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& k_in, int a, int b, const Vec3& base_offset_m,
-                           Eigen::ArrayXXf& fwd, Eigen::ArrayXXf& bwd) const {
+__attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& k_in, int a, int b,
+                                                    const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
+                                                    Eigen::ArrayXXf& bwd) const {
   const PairPotential<float> k = k_in;  // a local copy: the tables' stores cannot alias it
   constexpr int kPacket = Eigen::internal::packet_traits<float>::size;
   static_assert(kPacket % kPad == 0 || kPad % kPacket == 0, "label blocks tile the padded labels");
-  const int n_c = padded_count_;
+  const Node& nb = ws_.nodes[b];
+  const int rows_a = static_cast<int>(fwd.rows());
   const float* lanes_a = ws_.lanes[a].data();
   const auto& lanes_b = ws_.lanes[b];
-  const float* offset_f = input_offset_f_m_.data();
-  for (int y = 0; y < n_c; ++y) {
+  for (int y = 0; y < static_cast<int>(fwd.cols()); ++y) {
     LabelB lb;
-    const Vec3 rest_m = base_offset_m - input_offset_m_.row(y).matrix().transpose();
-    lb.rest_m = rest_m.cast<float>();
-    for (int i = 0; i < 3; ++i) lb.heading(i) = lanes_b(y, i);
+    // Past b's live labels, its pads (Q = 0): any finite values do.
+    const Vec3 offset_y_m = y < static_cast<int>(nb.live.size())
+                                ? Vec3(input_offset_m_.row(nb.live[static_cast<std::size_t>(y)]).matrix().transpose())
+                                : Vec3::Zero();
+    lb.rest_m = (base_offset_m - offset_y_m).cast<float>();
+    for (int i = 0; i < 3; ++i) lb.heading(i) = lanes_b(y, kHeadingX + i);
     lb.rate_per_rad = lanes_b(y, kRate);
     lb.cos_floor = lanes_b(y, kCosFloor);
     float* f = fwd.col(y).data();
     float* g = bwd.col(y).data();
     int x = 0;
     if constexpr (kPacket > kPad) {
-      for (; x + kPacket <= n_c; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
-      for (; x < n_c; x += kPad) pair_block<kPad, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
+      for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
+      for (; x < rows_a; x += kPad) pair_block<kPad, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
     } else {
-      for (; x < n_c; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, offset_f, n_c, x, lb, f, g);
+      for (; x < rows_a; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
     }
   }
 }
@@ -267,27 +299,25 @@ void MrfEngine::add_pair_energies(int a, Eigen::ArrayXd& energy) const {
   }
 }
 
-/// Sequential mean-field sweeps in the log domain (the minimum allowed energy subtracted before
-/// exp) until max |ΔQ| < ε or the iteration cap.
+/// Sequential mean-field sweeps in the log domain (the minimum energy subtracted before exp)
+/// over the live labels (gather_live) until max |ΔQ| < ε or the iteration cap; then Q of every
+/// label (0 where refused).
 void MrfEngine::mean_field(ControlOutput& out) const {
-  const int n_c = padded_count_;
   Workspace& w = ws_;
   out.converged = false;
   for (int it = 1; it <= params_.max_iterations; ++it) {
     double max_change = 0.0;
     for (int a = 0; a < w.node_count; ++a) {
       Node& nd = w.nodes[a];
-      w.energy = nd.unary;
+      const auto m = static_cast<Eigen::Index>(nd.live.size());
+      w.energy = nd.live_unary;
       add_pair_energies(a, w.energy);
-      double e_min = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < n_c; ++c)
-        if (nd.allowed(c) > 0.0) e_min = std::min(e_min, w.energy(c));
-      // Refused labels (pads, infeasible) may lie far below the allowed minimum, e.g. beside a
-      // neighbour already inside 2·r_coll: their exp overflowed and 0·inf made every Q NaN.
-      w.q_new = nd.allowed * (-(w.energy - e_min)).min(0.0).exp();
+      const double e_min = w.energy.head(m).minCoeff();
+      w.q_new.setZero(nd.live_q.size());
+      w.q_new.head(m) = (-(w.energy.head(m) - e_min)).exp();
       w.q_new /= w.q_new.sum();
-      max_change = std::max(max_change, (w.q_new - nd.q).abs().maxCoeff());
-      nd.q = w.q_new;
+      max_change = std::max(max_change, (w.q_new - nd.live_q).abs().maxCoeff());
+      nd.live_q = w.q_new;
       w.q_f[a] = w.q_new.cast<float>().matrix();
     }
     out.iterations = it;
@@ -295,6 +325,11 @@ void MrfEngine::mean_field(ControlOutput& out) const {
       out.converged = true;
       break;
     }
+  }
+  for (int a = 0; a < w.node_count; ++a) {
+    Node& nd = w.nodes[a];
+    nd.q.setZero(padded_count_);
+    for (std::size_t r = 0; r < nd.live.size(); ++r) nd.q(nd.live[r]) = nd.live_q(static_cast<Eigen::Index>(r));
   }
 }
 
@@ -305,18 +340,19 @@ void MrfEngine::choose(const VehicleState& self, double dt_s, ControlOutput& out
   const MrfParams& p = params_;
   Workspace& w = ws_;
   const Node& me = w.nodes[0];
-  w.energy = me.unary;
+  w.energy = me.live_unary;
   add_pair_energies(0, w.energy);
-  const double q_best = me.q.maxCoeff();
-  int chosen = 0;
-  for (int c = 0; c < padded_count_; ++c) {
-    if (me.allowed(c) > 0.0 && me.q(c) >= q_best * (1.0 - 1e-12)) {
-      chosen = c;
+  const double q_best = me.live_q.maxCoeff();
+  std::size_t chosen_live = 0;
+  for (std::size_t r = 0; r < me.live.size(); ++r) {
+    if (me.live_q(static_cast<Eigen::Index>(r)) >= q_best * (1.0 - 1e-12)) {
+      chosen_live = r;
       break;
     }
   }
+  const int chosen = me.live[chosen_live];
   out.chosen_index = chosen;
-  out.chosen_energy = w.energy(chosen);
+  out.chosen_energy = w.energy(static_cast<Eigen::Index>(chosen_live));
   out.braking = me.braking;
   out.feasible_count = static_cast<int>(me.allowed.sum());
 

@@ -34,7 +34,10 @@ class MrfEngine {
     Eigen::ArrayXd speed_mps;     // |v'| per candidate
     Eigen::ArrayXd allowed;       // 1 feasible, 0 refused
     Eigen::ArrayXd unary;         // Ψ_acc + Ψ_vel + leader pair
-    Eigen::ArrayXd q;
+    Eigen::ArrayXd q;             // Q per candidate (0 where refused), from live_q
+    std::vector<int> live;        // the allowed candidates, in order (gather_live)
+    Eigen::ArrayXd live_unary;    // unary per live label, padded to a multiple of kPad
+    Eigen::ArrayXd live_q;        // Q per live label, 0 on the pads
     bool braking = false;
   };
   /// The leader's node: its single label, its own prediction (Q = 1).
@@ -54,7 +57,7 @@ class MrfEngine {
     // Pair tables, single precision (see pair_energies): for a < b, fwd is node a's energy for
     // its label x against b's label y, bwd is node b's energy for y against x.
     std::vector<Eigen::ArrayXXf> fwd, bwd;
-    std::vector<Eigen::ArrayXXf> lanes;  // per node, C × kLaneCount: what pair_table reads per label
+    std::vector<Eigen::ArrayXXf> lanes;  // per node, live labels × kLaneCount: what pair_table reads
     std::vector<Eigen::VectorXf> q_f;
     Eigen::VectorXf partial;
     Eigen::ArrayXd energy, q_new;
@@ -65,14 +68,20 @@ class MrfEngine {
   void gather_clique(const VehicleState& self, std::span<const VehicleState> neighbours) const;
   void predict_candidates(const VehicleState& s, Node& nd) const;  // prediction + feasibility
   void unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const;
+  void gather_live(Node& nd) const;
   void pair_energies() const;
   void add_pair_energies(int a, Eigen::ArrayXd& energy) const;
   void mean_field(ControlOutput& out) const;
   void choose(const VehicleState& self, double dt_s, ControlOutput& out) const;
 
   // pair_energies' kernel. The lanes of a node (Workspace::lanes), one column each:
-  enum Lane : int { kHeadingX, kHeadingY, kHeadingZ, kRate /* |v'|·t_p/k_l */, kCosFloor /* 1 at |v'| ≈ 0, else −2 */,
-                    kLaneCount };
+  enum Lane : int {
+    kOffsetX, kOffsetY, kOffsetZ,     // t_p²/2·u
+    kHeadingX, kHeadingY, kHeadingZ,  // unit v'
+    kRate,                            // |v'|·t_p/k_l
+    kCosFloor,                        // 1 where |v'| ≈ 0 (no heading: angle 0), else −2
+    kLaneCount
+  };
   /// Node b's label y as one block of node a's labels meets it.
   struct LabelB {
     Eigen::Vector3f rest_m;   // base_a − base_b − offset(y)
@@ -84,8 +93,8 @@ class MrfEngine {
   void pair_table(const PairPotential<float>& k, int a, int b, const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
                   Eigen::ArrayXXf& bwd) const;
   template <int W, bool kThreeD>
-  static void pair_block(const PairPotential<float>& k, const float* lanes_a, const float* offset_f, int n_c, int x,
-                         const LabelB& lb, float* fwd, float* bwd);
+  static void pair_block(const PairPotential<float>& k, const float* lanes_a, int rows_a, int x, const LabelB& lb,
+                         float* fwd, float* bwd);
 
   int pair_index(int a, int b) const { return a * ws_.node_count - a * (a + 1) / 2 + (b - a - 1); }
 
