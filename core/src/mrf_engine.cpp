@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <type_traits>
 
 #if !defined(FLOCK_MRF_OPS) || !defined(FLOCK_MRF_ISA_NAME)
@@ -191,6 +192,7 @@ void MrfEngine::pair_energies() const {
     w.q_f.resize(n_nodes);
   }
   const PairPotential<float> k(params_);
+  float max_rate_per_rad = 0.0f;
   for (int a = 0; a < n_nodes; ++a) {
     const Node& nd = w.nodes[a];
     const auto m_pad = nd.live_q.size();
@@ -208,7 +210,11 @@ void MrfEngine::pair_energies() const {
       lanes(r, kCosFloor) = nd.speed_mps(c) < kTinyNorm ? 1.0f : -2.0f;
     }
     w.q_f[a] = nd.live_q.cast<float>().matrix();
+    max_rate_per_rad = std::max(max_rate_per_rad, lanes.col(kRate).maxCoeff());
   }
+  // Ψ_align's exponent is rate·Δθ with Δθ ≤ π: within SmallExp's range for every live label of
+  // every node (at the paper's parameters always), the tables take the cheaper exp.
+  const bool small_exponents = max_rate_per_rad * std::numbers::pi_v<float> <= 0.999f * detail::kSmallExpMax;
   for (int a = 0; a < n_nodes; ++a) {
     for (int b = a + 1; b < n_nodes; ++b) {
       const Vec3 base_offset_m = (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose();
@@ -216,14 +222,20 @@ void MrfEngine::pair_energies() const {
       Eigen::ArrayXXf& bwd = w.bwd[pair_index(a, b)];
       fwd.resize(w.nodes[a].live_q.size(), w.nodes[b].live_q.size());
       bwd.resize(fwd.rows(), fwd.cols());
-      if (params_.dimension == 3) pair_table<true>(k, a, b, base_offset_m, fwd, bwd);
-      else pair_table<false>(k, a, b, base_offset_m, fwd, bwd);
+      const bool three_d = params_.dimension == 3;
+      if (small_exponents) {
+        if (three_d) pair_table<true, detail::SmallExp>(k, a, b, base_offset_m, fwd, bwd);
+        else pair_table<false, detail::SmallExp>(k, a, b, base_offset_m, fwd, bwd);
+      } else {
+        if (three_d) pair_table<true, detail::AnyExp>(k, a, b, base_offset_m, fwd, bwd);
+        else pair_table<false, detail::AnyExp>(k, a, b, base_offset_m, fwd, bwd);
+      }
     }
   }
 }
 
 /// One block of W labels x of pair_table (inlined there, as is everything it calls).
-template <int W, bool kThreeD>
+template <int W, bool kThreeD, typename AlignExp>
 __attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPotential<float>& k, const float* lanes_a,
                                                                  int rows_a, int x, const LabelB& lb, float* fwd,
                                                                  float* bwd) {
@@ -242,8 +254,8 @@ __attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPoten
   cosang = cosang.max(lane(kCosFloor)).max(lb.cos_floor);
   Block angle_rad;
   detail::fast_acos(cosang, angle_rad);  // clamps |cos| ≤ 1 itself
-  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(kRate));
-  Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad);
+  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(kRate), AlignExp{});
+  Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad, AlignExp{});
 }
 
 /// The tables of one pair a < b over their live labels, column y (b's label) by column, W of
@@ -255,7 +267,7 @@ __attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPoten
 /// offset(x) + (base_a − base_b − offset(y)), the second term in double, so that two positions
 /// far from the origin lose no float precision. Flattened: every template it calls inlined, so
 /// the loop keeps its constants in registers.
-template <bool kThreeD>
+template <bool kThreeD, typename AlignExp>
 __attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& k_in, int a, int b,
                                                     const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
                                                     Eigen::ArrayXXf& bwd) const {
@@ -279,11 +291,14 @@ __attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& 
     float* f = fwd.col(y).data();
     float* g = bwd.col(y).data();
     int x = 0;
+    // Two packets per block where they fit: the chain of one block (sqrt, exp, acos, exp) is
+    // long, and two independent ones interleaved keep the vector units busy.
+    for (; x + 2 * kPacket <= rows_a; x += 2 * kPacket) pair_block<2 * kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
     if constexpr (kPacket > kPad) {
-      for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
-      for (; x < rows_a; x += kPad) pair_block<kPad, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
+      for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
+      for (; x < rows_a; x += kPad) pair_block<kPad, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
     } else {
-      for (; x < rows_a; x += kPacket) pair_block<kPacket, kThreeD>(k, lanes_a, rows_a, x, lb, f, g);
+      for (; x < rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
     }
   }
 }

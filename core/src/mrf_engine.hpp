@@ -89,10 +89,10 @@ class MrfEngine {
     float rate_per_rad = 0.0f;
     float cos_floor = -2.0f;
   };
-  template <bool kThreeD>
+  template <bool kThreeD, typename AlignExp>
   void pair_table(const PairPotential<float>& k, int a, int b, const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
                   Eigen::ArrayXXf& bwd) const;
-  template <int W, bool kThreeD>
+  template <int W, bool kThreeD, typename AlignExp>
   static void pair_block(const PairPotential<float>& k, const float* lanes_a, int rows_a, int x, const LabelB& lb,
                          float* fwd, float* bwd);
 

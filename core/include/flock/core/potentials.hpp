@@ -45,6 +45,11 @@ auto exp_of(const T& x) {
   else if constexpr (std::is_same_v<typename T::Scalar, float>) return detail::fast_exp(x);
   else return x.exp();
 }
+/// exp_of as a function object: the exp that the templates below use unless told otherwise.
+struct AnyExp {
+  template <typename T>
+  auto operator()(const T& x) const { return exp_of(x); }
+};
 }  // namespace detail
 
 /// The pair terms' coefficients in precision S (double: scalar API and unary energies; float: the
@@ -96,10 +101,11 @@ auto alignment_rate_per_rad(const PairPotential<S>& k, const T& speed_mps) {
   return speed_mps * k.alignment_s_per_m;
 }
 
-/// Ψ_align = exp(|v_i'|·t_p·Δθ/k_l)   (eq. velocity alignment), from Δθ and the factor above.
-template <typename T, typename U>
-auto alignment_from_angle(const T& angle_rad, const U& rate_per_rad) {
-  return detail::exp_of(angle_rad * rate_per_rad);
+/// Ψ_align = exp(|v_i'|·t_p·Δθ/k_l)   (eq. velocity alignment), from Δθ and the factor above;
+/// `exp` may be one for a known range of the exponent (detail::SmallExp, the MRF step's tables).
+template <typename T, typename U, typename Exp = detail::AnyExp>
+auto alignment_from_angle(const T& angle_rad, const U& rate_per_rad, Exp exp = {}) {
+  return exp(angle_rad * rate_per_rad);
 }
 
 /// exp(|u|/k_c): Ψ_acc's magnitude term, from |u|.

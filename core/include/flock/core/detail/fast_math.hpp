@@ -67,6 +67,31 @@ struct FastExpOp {
   }
 };
 
+/// exp(z) for z in [0, kSmallExpMax] only, in float, by its Taylor polynomial of degree 6 (the
+/// remainder z^7/7!·e^z is below 1.6e-8 relative there, under float's 6e-8 resolution): six
+/// multiply-adds where FastExpOp takes seventeen operations. Ψ_align's exponent |v'|·t_p·Δθ/k_l
+/// stays in this range for the allowed labels at the paper's parameters (v_max·t_p·π/k_l = 0.165
+/// at v_max = 0.35 m/s, t_p = 0.6 s, k_l = 4); the MRF step checks that bound before using it.
+inline constexpr float kSmallExpMax = 0.25f;
+struct SmallExpOp {
+  template <typename Packet>
+  Packet packetOp(const Packet& z) const {
+    namespace ei = Eigen::internal;
+    Packet y = ei::pset1<Packet>(1.0f / 720.0f);
+    y = ei::pmadd(y, z, ei::pset1<Packet>(1.0f / 120.0f));
+    y = ei::pmadd(y, z, ei::pset1<Packet>(1.0f / 24.0f));
+    y = ei::pmadd(y, z, ei::pset1<Packet>(1.0f / 6.0f));
+    y = ei::pmadd(y, z, ei::pset1<Packet>(0.5f));
+    y = ei::pmadd(y, z, ei::pset1<Packet>(1.0f));
+    return ei::pmadd(y, z, ei::pset1<Packet>(1.0f));
+  }
+  /// One value, through the packet path (one implementation).
+  float operator()(float z) const {
+    using Packet = Eigen::internal::packet_traits<float>::type;
+    return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<Packet>(z)));
+  }
+};
+
 /// exp of a float array expression by FastExpOp (a lazy expression).
 template <typename Derived>
 auto fast_exp(const Eigen::ArrayBase<Derived>& x) {
@@ -74,11 +99,24 @@ auto fast_exp(const Eigen::ArrayBase<Derived>& x) {
   return x.unaryExpr(FastExpOp{});
 }
 
+/// The exp of exp_of (potentials.hpp) restricted to arguments in [0, kSmallExpMax], by SmallExpOp.
+struct SmallExp {
+  template <typename Derived>
+  auto operator()(const Eigen::ArrayBase<Derived>& z) const {
+    static_assert(std::is_same_v<typename Derived::Scalar, float>, "SmallExpOp is single precision");
+    return z.unaryExpr(SmallExpOp{});
+  }
+};
+
 }  // namespace flock::core::detail
 
 namespace Eigen::internal {
 template <>
 struct functor_traits<flock::core::detail::FastExpOp> {
   enum { Cost = 20 * NumTraits<float>::MulCost, PacketAccess = packet_traits<float>::Vectorizable };
+};
+template <>
+struct functor_traits<flock::core::detail::SmallExpOp> {
+  enum { Cost = 6 * NumTraits<float>::MulCost, PacketAccess = packet_traits<float>::Vectorizable };
 };
 }  // namespace Eigen::internal
