@@ -291,9 +291,6 @@ __attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& 
     float* f = fwd.col(y).data();
     float* g = bwd.col(y).data();
     int x = 0;
-    // Two packets per block where they fit: the chain of one block (sqrt, exp, acos, exp) is
-    // long, and two independent ones interleaved keep the vector units busy.
-    for (; x + 2 * kPacket <= rows_a; x += 2 * kPacket) pair_block<2 * kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
     if constexpr (kPacket > kPad) {
       for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
       for (; x < rows_a; x += kPad) pair_block<kPad, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
