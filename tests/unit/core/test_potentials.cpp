@@ -137,5 +137,36 @@ TEST(FastAcos, MatchesStdAcosOverTheRange) {
   for (Eigen::Index i = 0; i < x.size(); ++i) EXPECT_NEAR(sut(i), std::acos(x(i)), 5e-8) << x(i);
 }
 
+// The float exps of the pair tables against std::exp in double. 20 001 values: the last one
+// goes through the functors' one-value path (Eigen's scalar tail), the others through packets.
+TEST(FastExp, WithinThreeUlpOfStdExpAndClampedToNormalFloats) {
+  const Eigen::ArrayXf x = Eigen::ArrayXf::LinSpaced(20001, -86.0f, 88.0f);
+  const Eigen::ArrayXf sut = detail::fast_exp(x);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double expected = std::exp(static_cast<double>(x(i)));
+    EXPECT_NEAR(sut(i) / expected, 1.0, 3.0 * 0x1p-24) << x(i);
+  }
+  // Outside [−86, 88] the clamp's values: positive and normal below, finite above.
+  const Eigen::ArrayXf far = (Eigen::ArrayXf(2) << -1000.0f, 1000.0f).finished();
+  const Eigen::ArrayXf clamped = detail::fast_exp(far);
+  EXPECT_NEAR(clamped(0) / std::exp(-86.0), 1.0, 3.0 * 0x1p-24);
+  EXPECT_TRUE(std::isnormal(clamped(0)));
+  EXPECT_NEAR(clamped(1) / std::exp(88.0), 1.0, 3.0 * 0x1p-24);
+  EXPECT_TRUE(std::isfinite(clamped(1)));
+}
+
+TEST(FastExp, SmallExpWithinTwoUlpOfStdExpOnItsRange) {
+  const Eigen::ArrayXf z = Eigen::ArrayXf::LinSpaced(20001, 0.0f, detail::kSmallExpMax);
+  const Eigen::ArrayXf sut = detail::SmallExp{}(z);
+  for (Eigen::Index i = 0; i < z.size(); ++i)
+    EXPECT_NEAR(sut(i) / std::exp(static_cast<double>(z(i))), 1.0, 2.0 * 0x1p-24) << z(i);
+  // Ψ_align by the same template with SmallExp: the hand value of ArrayFormsGiveTheHandValues...
+  const PairPotential<float> kf{MrfParams{}};
+  const Eigen::ArrayXf speed = Eigen::ArrayXf::Constant(3, 0.2f);
+  const Eigen::ArrayXf angle = Eigen::ArrayXf::Constant(3, static_cast<float>(kPi / 2));
+  const Eigen::ArrayXf align = alignment_from_angle(angle, alignment_rate_per_rad(kf, speed), detail::SmallExp{});
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(align(i), 1.0118506414, 1e-6);
+}
+
 }  // namespace
 }  // namespace flock::core
