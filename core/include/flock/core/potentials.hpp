@@ -87,12 +87,13 @@ S separation_energy(const PairPotential<S>& k, S distance_m) {
   return distance_m < k.min_gap_m ? k.collision_penalty : attraction_repulsion(k, distance_m);
 }
 
-/// The same elementwise into `out` (a plain array distinct from `distance_m`), branch-free so
-/// Eigen vectorises it: out = Ψ_a + [d < 2·r_coll]·(penalty − Ψ_a).
+/// The same elementwise into `out` (a plain array distinct from `distance_m`), by a vectorised
+/// select (detail::select_below).
 template <typename S, typename ArrayT>
 inline void separation_energy(const PairPotential<S>& k, const ArrayT& distance_m, ArrayT& out) {
-  out = attraction_repulsion(k, distance_m);
-  out += detail::step_below(distance_m, k.min_gap_m) * (k.collision_penalty - out);
+  out = detail::select_below(distance_m, k.min_gap_m,
+                             ArrayT::Constant(distance_m.rows(), distance_m.cols(), k.collision_penalty),
+                             attraction_repulsion(k, distance_m));
 }
 
 /// |v_i'|·t_p/k_l: the factor of Δθ in Ψ_align's exponent, from the speed |v_i'|.

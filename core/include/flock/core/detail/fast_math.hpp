@@ -8,12 +8,25 @@
 
 namespace flock::core::detail {
 
-/// 1 where x < edge, 0 where x ≥ edge, for |x − edge| ≥ 1e-30. Built from min/max so Eigen 3.4
-/// vectorises it; its select() is a scalar loop and made the exp calls around it scalar too.
-template <typename Derived>
-auto step_below(const Eigen::ArrayBase<Derived>& x, typename Derived::Scalar edge) {
-  using S = typename Derived::Scalar;
-  return ((edge - x) * S(1e30)).max(S(0)).min(S(1));
+/// x < edge ? then : otherwise, elementwise: one compare and one blend per packet (Eigen 3.4's
+/// select() is a scalar loop, which made the exp calls around it scalar too).
+template <typename S>
+struct BelowSelectOp {
+  S edge;
+  S operator()(const S& x, const S& then, const S& otherwise) const { return x < edge ? then : otherwise; }
+  template <typename Packet>
+  Packet packetOp(const Packet& x, const Packet& then, const Packet& otherwise) const {
+    namespace ei = Eigen::internal;
+    return ei::pselect(ei::pcmp_lt(x, ei::pset1<Packet>(edge)), then, otherwise);
+  }
+};
+
+template <typename X, typename A, typename B>
+auto select_below(const Eigen::ArrayBase<X>& x, typename X::Scalar edge, const Eigen::ArrayBase<A>& then,
+                  const Eigen::ArrayBase<B>& otherwise) {
+  using Op = BelowSelectOp<typename X::Scalar>;
+  return Eigen::CwiseTernaryOp<Op, const X, const A, const B>(x.derived(), then.derived(), otherwise.derived(),
+                                                              Op{edge});
 }
 
 /// out = acos(x) for x in [-1, 1], by Abramowitz & Stegun 4.4.46 (|error| ≤ 2e-8 rad in exact
@@ -27,7 +40,7 @@ inline void fast_acos(const ArrayT& x, ArrayT& out) {
   out = (S(1) - out).sqrt() *
         (((((((S(-0.0012624911) * out + S(0.0066700901)) * out - S(0.0170881256)) * out + S(0.0308918810)) * out -
              S(0.0501743046)) * out + S(0.0889789874)) * out - S(0.2145988016)) * out + S(1.5707963050));
-  out += step_below(x, S(0)) * (S(std::numbers::pi) - S(2) * out);
+  out = select_below(x, S(0), S(std::numbers::pi) - out, out);  // acos(x) = π − acos(−x)
 }
 
 /// exp(x) in float, elementwise, as an Eigen functor (FastExpOp) with a packet path: Cephes' expf
@@ -111,6 +124,10 @@ struct SmallExp {
 }  // namespace flock::core::detail
 
 namespace Eigen::internal {
+template <typename S>
+struct functor_traits<flock::core::detail::BelowSelectOp<S>> {
+  enum { Cost = 2 * NumTraits<S>::AddCost, PacketAccess = packet_traits<S>::Vectorizable };
+};
 template <>
 struct functor_traits<flock::core::detail::FastExpOp> {
   enum { Cost = 20 * NumTraits<float>::MulCost, PacketAccess = packet_traits<float>::Vectorizable };
