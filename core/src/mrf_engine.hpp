@@ -54,11 +54,12 @@ class MrfEngine {
     int node_count = 0;
     Eigen::ArrayXd turn_cos, turn_rad, speed_error_mps, leader_distance_m, leader_separation,
         leader_cos, leader_angle_rad;
-    // Pair tables, single precision (see pair_energies): for a < b, fwd is node a's energy for
-    // its label x against b's label y, bwd is node b's energy for y against x.
+    // Pair tables, single precision (see pair_energies), over live labels (Node::live, padded):
+    // for a < b, fwd is node a's energy for its label x against b's label y, bwd is node b's
+    // energy for y against x.
     std::vector<Eigen::ArrayXXf> fwd, bwd;
     std::vector<Eigen::ArrayXXf> lanes;  // per node, live labels × kLaneCount: what pair_table reads
-    std::vector<Eigen::VectorXf> q_f;
+    std::vector<Eigen::VectorXf> q_f;  // live_q in float, per node
     Eigen::VectorXf partial;
     Eigen::ArrayXd energy, q_new;
   };

@@ -5,6 +5,9 @@
 // metrics) and the MRF step's vectorised energies (double unary terms, float pair tables) call the
 // same templates. Angles are the callers' job: angle_between_rad here, and on the hot path
 // detail::fast_acos (A&S 4.4.46, within 2e-8 rad of std::acos) of the same clamped cosines.
+// exp is std::exp on scalars, Eigen's on double arrays, and detail::fast_exp on float arrays
+// (Cephes' expf, within 3 ulp); Ψ_align also takes the exp as an argument, which the pair tables
+// use for detail::SmallExp when its exponent is known to be small (fast_math.hpp).
 // Angle convention: the angle between two vectors is 0 when either has norm below 1e-9.
 
 #include "flock/core/detail/fast_math.hpp"
