@@ -121,7 +121,7 @@ void MrfEngine::predict_candidates(const VehicleState& s, Node& nd) const {
   }
 }
 
-/// The node's allowed labels in order, padded with refused ones (Q = 0) to a multiple of kPad:
+/// The node's allowed labels in order, padded with refused ones (Q = 0) to a multiple of 8:
 /// the labels the pair tables and the mean-field sweeps work on. A refused label's Q is 0, so
 /// it adds nothing to a neighbour's energy, and its own energy is never read: leaving them out
 /// changes no allowed label's energy, and in flight about half the candidates are refused
@@ -131,7 +131,7 @@ void MrfEngine::gather_live(Node& nd) const {
   for (int c = 0; c < padded_count_; ++c)
     if (nd.allowed(c) > 0.0) nd.live.push_back(c);
   const int m = static_cast<int>(nd.live.size());
-  const int m_pad = (m + kPad - 1) / kPad * kPad;
+  const int m_pad = (m + kLivePad - 1) / kLivePad * kLivePad;
   nd.live_unary.setZero(m_pad);
   nd.live_q.setZero(m_pad);
   for (int r = 0; r < m; ++r) {
@@ -258,8 +258,8 @@ __attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPoten
   Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad, AlignExp{});
 }
 
-/// The tables of one pair a < b over their live labels, column y (b's label) by column, W of
-/// a's labels x at a time:
+/// The tables of one pair a < b over their live labels, column y (b's label) by column for b's
+/// live labels only (its pads' columns zero), W of a's labels x at a time:
 ///   d = |p_a(x) − p_b(y)|,  fwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_a(x)),
 ///   θ = ∠(v_a'(x), v_b'(y)),  bwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_b(y)),
 /// by the templates of potentials.hpp on fixed-size arrays of W floats (one vector register at
@@ -273,30 +273,30 @@ __attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& 
                                                     Eigen::ArrayXXf& bwd) const {
   const PairPotential<float> k = k_in;  // a local copy: the tables' stores cannot alias it
   constexpr int kPacket = Eigen::internal::packet_traits<float>::size;
-  static_assert(kPacket % kPad == 0 || kPad % kPacket == 0, "label blocks tile the padded labels");
+  static_assert(kPacket % kLivePad == 0 || kLivePad % kPacket == 0, "label blocks tile the padded live labels");
   const Node& nb = ws_.nodes[b];
   const int rows_a = static_cast<int>(fwd.rows());
+  const int live_b = static_cast<int>(nb.live.size());
   const float* lanes_a = ws_.lanes[a].data();
   const auto& lanes_b = ws_.lanes[b];
-  for (int y = 0; y < static_cast<int>(fwd.cols()); ++y) {
+  // b's pads (Q = 0, energies never read): zero columns, so that the sweeps' products stay finite.
+  fwd.rightCols(fwd.cols() - live_b).setZero();
+  bwd.rightCols(bwd.cols() - live_b).setZero();
+  for (int y = 0; y < live_b; ++y) {
     LabelB lb;
-    // Past b's live labels, its pads (Q = 0): any finite values do.
-    const Vec3 offset_y_m = y < static_cast<int>(nb.live.size())
-                                ? Vec3(input_offset_m_.row(nb.live[static_cast<std::size_t>(y)]).matrix().transpose())
-                                : Vec3::Zero();
-    lb.rest_m = (base_offset_m - offset_y_m).cast<float>();
+    lb.rest_m = (base_offset_m - input_offset_m_.row(nb.live[static_cast<std::size_t>(y)]).matrix().transpose())
+                    .cast<float>();
     for (int i = 0; i < 3; ++i) lb.heading(i) = lanes_b(y, kHeadingX + i);
     lb.rate_per_rad = lanes_b(y, kRate);
     lb.cos_floor = lanes_b(y, kCosFloor);
     float* f = fwd.col(y).data();
     float* g = bwd.col(y).data();
+    // Full registers, then one of 8 labels for the rest (a's rows are padded to 8): each block
+    // costs the same vector operations whatever its width, so narrower tails would cost more.
     int x = 0;
-    if constexpr (kPacket > kPad) {
-      for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
-      for (; x < rows_a; x += kPad) pair_block<kPad, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
-    } else {
-      for (; x < rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
-    }
+    for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
+    if constexpr (kPacket > kLivePad)
+      if (x < rows_a) pair_block<kLivePad, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
   }
 }
 

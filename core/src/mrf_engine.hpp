@@ -36,7 +36,7 @@ class MrfEngine {
     Eigen::ArrayXd unary;         // Ψ_acc + Ψ_vel + leader pair
     Eigen::ArrayXd q;             // Q per candidate (0 where refused), from live_q
     std::vector<int> live;        // the allowed candidates, in order (gather_live)
-    Eigen::ArrayXd live_unary;    // unary per live label, padded to a multiple of kPad
+    Eigen::ArrayXd live_unary;    // unary per live label, padded to a multiple of kLivePad
     Eigen::ArrayXd live_q;        // Q per live label, 0 on the pads
     bool braking = false;
   };
@@ -101,7 +101,8 @@ class MrfEngine {
 
   MrfParams params_;
   std::vector<Vec3> candidates_;
-  static constexpr int kPad = 8;
+  static constexpr int kPad = 8;      // candidates (and the double per-candidate arrays)
+  static constexpr int kLivePad = 8;  // live labels (gather_live): the pair tables' smallest block
   int padded_count_ = 0;                                  // candidates rounded up to kPad
   Eigen::MatrixX3d padded_candidates_;                    // padded_count_ × 3, pads are zero
   Eigen::ArrayXd padded_norms_;                           // |u| per padded candidate
