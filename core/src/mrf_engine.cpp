@@ -124,8 +124,9 @@ void MrfEngine::predict_candidates(const VehicleState& s, Node& nd) const {
 /// The node's allowed labels in order, padded with refused ones (Q = 0) to a multiple of 8:
 /// the labels the pair tables and the mean-field sweeps work on. A refused label's Q is 0, so
 /// it adds nothing to a neighbour's energy, and its own energy is never read: leaving them out
-/// changes no allowed label's energy, and in flight about half the candidates are refused
-/// (|v'| > v_max), which the tables' cost, quadratic in the labels, pays twice.
+/// changes no allowed label's energy. In flight a fifth to a quarter of the candidates are
+/// refused (|v'| > v_max; 22.5 of 31 allowed in the benchmark clique, 24.9 on average in the
+/// batch runner), and the tables' cost is quadratic in the labels.
 void MrfEngine::gather_live(Node& nd) const {
   nd.live.clear();
   for (int c = 0; c < padded_count_; ++c)
