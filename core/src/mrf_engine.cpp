@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <type_traits>
 
 #if !defined(FLOCK_MRF_OPS) || !defined(FLOCK_MRF_ISA_NAME)
@@ -29,7 +30,6 @@ MrfEngine::MrfEngine(const MrfParams& params, std::vector<Vec3> candidates)
     : params_(params), candidates_(std::move(candidates)) {
   // Every per-candidate array is padded to a multiple of kPad rows with zero inputs that are never
   // allowed, so Eigen's vector loops run without a scalar tail (the tail's scalar exp dominated).
-  constexpr Eigen::Index kPad = 8;
   const auto n_real = static_cast<Eigen::Index>(candidates_.size());
   const Eigen::Index n_c = (n_real + kPad - 1) / kPad * kPad;
   padded_count_ = static_cast<int>(n_c);
@@ -42,15 +42,11 @@ MrfEngine::MrfEngine(const MrfParams& params, std::vector<Vec3> candidates)
     real_mask_(c) = 1.0;
   }
   input_magnitude_cost_ = input_magnitude_cost(params, padded_norms_);
-  // Offsets between two vehicles' predicted positions that come from the inputs alone:
-  // offset(x, y) = t_p²/2 · (u_x − u_y), per axis. They are the same for every pair and step.
+  // A label's predicted position is the vehicle's base p + v·t_p plus t_p²/2·u, the same offset
+  // for every vehicle and step (pair_energies takes two positions' difference from these).
   const double half_tp2 = 0.5 * params.horizon_s * params.horizon_s;
-  const Eigen::ArrayXd ux = half_tp2 * padded_candidates_.col(0).array();
-  const Eigen::ArrayXd uy = half_tp2 * padded_candidates_.col(1).array();
-  const Eigen::ArrayXd uz = half_tp2 * padded_candidates_.col(2).array();
-  offset_x_m_ = (ux.replicate(1, n_c) - ux.transpose().replicate(n_c, 1)).cast<float>();
-  offset_y_m_ = (uy.replicate(1, n_c) - uy.transpose().replicate(n_c, 1)).cast<float>();
-  offset_z_m_ = (uz.replicate(1, n_c) - uz.transpose().replicate(n_c, 1)).cast<float>();
+  input_offset_m_ = half_tp2 * padded_candidates_.array();
+  input_offset_f_m_ = input_offset_m_.cast<float>();
 }
 
 Eigen::ArrayXd MrfEngine::belief(int node) const {
@@ -72,7 +68,7 @@ ControlOutput MrfEngine::step(const VehicleState& self, std::span<const VehicleS
     Node& nd = ws_.nodes[a];
     predict_candidates(*ws_.members[a], nd);
     unary_energies(*ws_.members[a], leader_node, nd);
-    nd.q = nd.allowed / nd.allowed.sum();
+    gather_live(nd);
   }
   pair_energies();
   mean_field(out);
@@ -125,6 +121,26 @@ void MrfEngine::predict_candidates(const VehicleState& s, Node& nd) const {
   }
 }
 
+/// The node's allowed labels in order, padded with refused ones (Q = 0) to a multiple of 8:
+/// the labels the pair tables and the mean-field sweeps work on. A refused label's Q is 0, so
+/// it adds nothing to a neighbour's energy, and its own energy is never read: leaving them out
+/// changes no allowed label's energy. In flight a fifth to a quarter of the candidates are
+/// refused (|v'| > v_max; 22.5 of 31 allowed in the benchmark clique, 24.9 on average in the
+/// batch runner), and the tables' cost is quadratic in the labels.
+void MrfEngine::gather_live(Node& nd) const {
+  nd.live.clear();
+  for (int c = 0; c < padded_count_; ++c)
+    if (nd.allowed(c) > 0.0) nd.live.push_back(c);
+  const int m = static_cast<int>(nd.live.size());
+  const int m_pad = (m + kLivePad - 1) / kLivePad * kLivePad;
+  nd.live_unary.setZero(m_pad);
+  nd.live_q.setZero(m_pad);
+  for (int r = 0; r < m; ++r) {
+    nd.live_unary(r) = nd.unary(nd.live[r]);
+    nd.live_q(r) = 1.0 / m;
+  }
+}
+
 /// Unary energy per candidate: Ψ_acc(u, u_last) + Ψ_vel(v', v_l), plus the leader pair
 /// Ψ_a (or the collision penalty) + Ψ_align(v', v_l') against its single label (Q_leader = 1).
 void MrfEngine::unary_energies(const VehicleState& s, const LeaderNode& leader, Node& nd) const {
@@ -160,12 +176,11 @@ void MrfEngine::unary_energies(const VehicleState& s, const LeaderNode& leader, 
   nd.unary += w.leader_separation + alignment_from_angle(w.leader_angle_rad, alignment_rate_per_rad(k, nd.speed_mps));
 }
 
-/// Pair energies of every follower pair, computed once per step into the workspace, column by
-/// column free of per-element modulo (a dynamic replicate() once cost more than every exp).
+/// Pair energies of every follower pair, computed once per step into the workspace in one fused
+/// pass per pair (pair_table): no n_c × n_c temporaries, and per-label inputs only (the lanes).
 /// Single precision: |Ψ| is O(10) and label differences O(1e-2), far above float resolution, and
 /// it doubles the vector width of the exp-heavy loop.
 void MrfEngine::pair_energies() const {
-  const int n_c = padded_count_;
   const int n_nodes = ws_.node_count;
   Workspace& w = ws_;
   const int n_pairs = n_nodes * (n_nodes - 1) / 2;
@@ -173,46 +188,116 @@ void MrfEngine::pair_energies() const {
     w.fwd.resize(n_pairs);
     w.bwd.resize(n_pairs);
   }
-  if (static_cast<int>(w.heading_f.size()) < n_nodes) {
-    w.heading_f.resize(n_nodes);
-    w.row_rate.resize(n_nodes);
-    w.col_rate.resize(n_nodes);
-    w.still.resize(n_nodes);
+  if (static_cast<int>(w.lanes.size()) < n_nodes) {
+    w.lanes.resize(n_nodes);
     w.q_f.resize(n_nodes);
   }
   const PairPotential<float> k(params_);
+  float max_rate_per_rad = 0.0f;
   for (int a = 0; a < n_nodes; ++a) {
     const Node& nd = w.nodes[a];
-    w.heading_f[a] = nd.heading.cast<float>();
-    const Eigen::ArrayXf rate = alignment_rate_per_rad(k, nd.speed_mps.cast<float>());
-    w.row_rate[a].resize(n_c, n_c);
-    w.col_rate[a].resize(n_c, n_c);
-    for (int y = 0; y < n_c; ++y) {
-      w.row_rate[a].col(y) = rate;
-      w.col_rate[a].col(y).setConstant(rate(y));
+    const auto m_pad = nd.live_q.size();
+    Eigen::ArrayXXf& lanes = w.lanes[a];
+    lanes.setZero(m_pad, kLaneCount);
+    lanes.col(kCosFloor).setConstant(-2.0f);
+    for (std::size_t r = 0; r < nd.live.size(); ++r) {
+      const int c = nd.live[r];
+      for (int i = 0; i < 3; ++i) {
+        lanes(r, kHeadingX + i) = static_cast<float>(nd.heading(c, i));
+        lanes(r, kOffsetX + i) = input_offset_f_m_(c, i);
+      }
+      lanes(r, kRate) = alignment_rate_per_rad(k, static_cast<float>(nd.speed_mps(c)));
+      // A label at (nearly) zero speed has no heading: its angle to any other is 0 (cos ≥ 1).
+      lanes(r, kCosFloor) = nd.speed_mps(c) < kTinyNorm ? 1.0f : -2.0f;
     }
-    w.still[a] = nd.speed_mps < kTinyNorm;
-    w.q_f[a] = nd.q.cast<float>().matrix();
+    w.q_f[a] = nd.live_q.cast<float>().matrix();
+    max_rate_per_rad = std::max(max_rate_per_rad, lanes.col(kRate).maxCoeff());
   }
+  // Ψ_align's exponent is rate·Δθ with Δθ ≤ π: within SmallExp's range for every live label of
+  // every node (at the paper's parameters always), the tables take the cheaper exp.
+  const bool small_exponents = max_rate_per_rad * std::numbers::pi_v<float> <= 0.999f * detail::kSmallExpMax;
   for (int a = 0; a < n_nodes; ++a) {
     for (int b = a + 1; b < n_nodes; ++b) {
-      const Eigen::Vector3f dc =
-          (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose().cast<float>();
-      if (params_.dimension == 3)
-        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() +
-                    (offset_z_m_ + dc.z()).square()).sqrt();
-      else
-        w.dist_m = ((offset_x_m_ + dc.x()).square() + (offset_y_m_ + dc.y()).square() + dc.z() * dc.z()).sqrt();
-      separation_energy(k, w.dist_m, w.separation);
-      w.cosang.matrix().noalias() = w.heading_f[a].lazyProduct(w.heading_f[b].transpose());
-      for (int c = 0; c < n_c; ++c) {
-        if (w.still[a](c)) w.cosang.row(c).setOnes();
-        if (w.still[b](c)) w.cosang.col(c).setOnes();
+      const Vec3 base_offset_m = (w.nodes[a].position_m.row(0) - w.nodes[b].position_m.row(0)).transpose();
+      Eigen::ArrayXXf& fwd = w.fwd[pair_index(a, b)];
+      Eigen::ArrayXXf& bwd = w.bwd[pair_index(a, b)];
+      fwd.resize(w.nodes[a].live_q.size(), w.nodes[b].live_q.size());
+      bwd.resize(fwd.rows(), fwd.cols());
+      const bool three_d = params_.dimension == 3;
+      if (small_exponents) {
+        if (three_d) pair_table<true, detail::SmallExp>(k, a, b, base_offset_m, fwd, bwd);
+        else pair_table<false, detail::SmallExp>(k, a, b, base_offset_m, fwd, bwd);
+      } else {
+        if (three_d) pair_table<true, detail::AnyExp>(k, a, b, base_offset_m, fwd, bwd);
+        else pair_table<false, detail::AnyExp>(k, a, b, base_offset_m, fwd, bwd);
       }
-      detail::fast_acos(w.cosang, w.angle_rad);  // clamps |cos| ≤ 1 itself
-      w.fwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.row_rate[a]);
-      w.bwd[pair_index(a, b)] = w.separation + alignment_from_angle(w.angle_rad, w.col_rate[b]);
     }
+  }
+}
+
+/// One block of W labels x of pair_table (inlined there, as is everything it calls).
+template <int W, bool kThreeD, typename AlignExp>
+__attribute__((always_inline)) inline void MrfEngine::pair_block(const PairPotential<float>& k, const float* lanes_a,
+                                                                 int rows_a, int x, const LabelB& lb, float* fwd,
+                                                                 float* bwd) {
+  using Block = Eigen::Array<float, W, 1>;
+  auto lane = [&](int l) { return Eigen::Map<const Block>(lanes_a + l * rows_a + x); };
+  Block dist_m;
+  if constexpr (kThreeD)
+    dist_m = ((lane(kOffsetX) + lb.rest_m.x()).square() + (lane(kOffsetY) + lb.rest_m.y()).square() +
+              (lane(kOffsetZ) + lb.rest_m.z()).square()).sqrt();
+  else  // the candidates' z is 0
+    dist_m = ((lane(kOffsetX) + lb.rest_m.x()).square() + (lane(kOffsetY) + lb.rest_m.y()).square() +
+              lb.rest_m.z() * lb.rest_m.z()).sqrt();
+  Block separation;
+  separation_energy(k, dist_m, separation);
+  Block cosang = lane(kHeadingX) * lb.heading.x() + lane(kHeadingY) * lb.heading.y() + lane(kHeadingZ) * lb.heading.z();
+  cosang = cosang.max(lane(kCosFloor)).max(lb.cos_floor);
+  Block angle_rad;
+  detail::fast_acos(cosang, angle_rad);  // clamps |cos| ≤ 1 itself
+  Eigen::Map<Block>(fwd + x) = separation + alignment_from_angle(angle_rad, lane(kRate), AlignExp{});
+  Eigen::Map<Block>(bwd + x) = separation + alignment_from_angle(angle_rad, lb.rate_per_rad, AlignExp{});
+}
+
+/// The tables of one pair a < b over their live labels, column y (b's label) by column for b's
+/// live labels only (its pads' columns zero), W of a's labels x at a time:
+///   d = |p_a(x) − p_b(y)|,  fwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_a(x)),
+///   θ = ∠(v_a'(x), v_b'(y)),  bwd(x, y) = Ψ_sep(d) + Ψ_align(θ, rate_b(y)),
+/// by the templates of potentials.hpp on fixed-size arrays of W floats (one vector register at
+/// the ISA's packet width, 8 for the last block if that is narrower). p_a(x) − p_b(y) =
+/// offset(x) + (base_a − base_b − offset(y)), the second term in double, so that two positions
+/// far from the origin lose no float precision. Flattened: every template it calls inlined, so
+/// the loop keeps its constants in registers.
+template <bool kThreeD, typename AlignExp>
+__attribute__((flatten)) void MrfEngine::pair_table(const PairPotential<float>& k_in, int a, int b,
+                                                    const Vec3& base_offset_m, Eigen::ArrayXXf& fwd,
+                                                    Eigen::ArrayXXf& bwd) const {
+  const PairPotential<float> k = k_in;  // a local copy: the tables' stores cannot alias it
+  constexpr int kPacket = Eigen::internal::packet_traits<float>::size;
+  static_assert(kPacket % kLivePad == 0 || kLivePad % kPacket == 0, "label blocks tile the padded live labels");
+  const Node& nb = ws_.nodes[b];
+  const int rows_a = static_cast<int>(fwd.rows());
+  const int live_b = static_cast<int>(nb.live.size());
+  const float* lanes_a = ws_.lanes[a].data();
+  const auto& lanes_b = ws_.lanes[b];
+  // b's pads (Q = 0, energies never read): zero columns, so that the sweeps' products stay finite.
+  fwd.rightCols(fwd.cols() - live_b).setZero();
+  bwd.rightCols(bwd.cols() - live_b).setZero();
+  for (int y = 0; y < live_b; ++y) {
+    LabelB lb;
+    lb.rest_m = (base_offset_m - input_offset_m_.row(nb.live[static_cast<std::size_t>(y)]).matrix().transpose())
+                    .cast<float>();
+    for (int i = 0; i < 3; ++i) lb.heading(i) = lanes_b(y, kHeadingX + i);
+    lb.rate_per_rad = lanes_b(y, kRate);
+    lb.cos_floor = lanes_b(y, kCosFloor);
+    float* f = fwd.col(y).data();
+    float* g = bwd.col(y).data();
+    // Full registers, then one of 8 labels for the rest (a's rows are padded to 8): each block
+    // costs the same vector operations whatever its width, so narrower tails would cost more.
+    int x = 0;
+    for (; x + kPacket <= rows_a; x += kPacket) pair_block<kPacket, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
+    if constexpr (kPacket > kLivePad)
+      if (x < rows_a) pair_block<kLivePad, kThreeD, AlignExp>(k, lanes_a, rows_a, x, lb, f, g);
   }
 }
 
@@ -227,27 +312,25 @@ void MrfEngine::add_pair_energies(int a, Eigen::ArrayXd& energy) const {
   }
 }
 
-/// Sequential mean-field sweeps in the log domain (the minimum allowed energy subtracted before
-/// exp) until max |ΔQ| < ε or the iteration cap.
+/// Sequential mean-field sweeps in the log domain (the minimum energy subtracted before exp)
+/// over the live labels (gather_live) until max |ΔQ| < ε or the iteration cap; then Q of every
+/// label (0 where refused).
 void MrfEngine::mean_field(ControlOutput& out) const {
-  const int n_c = padded_count_;
   Workspace& w = ws_;
   out.converged = false;
   for (int it = 1; it <= params_.max_iterations; ++it) {
     double max_change = 0.0;
     for (int a = 0; a < w.node_count; ++a) {
       Node& nd = w.nodes[a];
-      w.energy = nd.unary;
+      const auto m = static_cast<Eigen::Index>(nd.live.size());
+      w.energy = nd.live_unary;
       add_pair_energies(a, w.energy);
-      double e_min = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < n_c; ++c)
-        if (nd.allowed(c) > 0.0) e_min = std::min(e_min, w.energy(c));
-      // Refused labels (pads, infeasible) may lie far below the allowed minimum, e.g. beside a
-      // neighbour already inside 2·r_coll: their exp overflowed and 0·inf made every Q NaN.
-      w.q_new = nd.allowed * (-(w.energy - e_min)).min(0.0).exp();
+      const double e_min = w.energy.head(m).minCoeff();
+      w.q_new.setZero(nd.live_q.size());
+      w.q_new.head(m) = (-(w.energy.head(m) - e_min)).exp();
       w.q_new /= w.q_new.sum();
-      max_change = std::max(max_change, (w.q_new - nd.q).abs().maxCoeff());
-      nd.q = w.q_new;
+      max_change = std::max(max_change, (w.q_new - nd.live_q).abs().maxCoeff());
+      nd.live_q = w.q_new;
       w.q_f[a] = w.q_new.cast<float>().matrix();
     }
     out.iterations = it;
@@ -255,6 +338,11 @@ void MrfEngine::mean_field(ControlOutput& out) const {
       out.converged = true;
       break;
     }
+  }
+  for (int a = 0; a < w.node_count; ++a) {
+    Node& nd = w.nodes[a];
+    nd.q.setZero(padded_count_);
+    for (std::size_t r = 0; r < nd.live.size(); ++r) nd.q(nd.live[r]) = nd.live_q(static_cast<Eigen::Index>(r));
   }
 }
 
@@ -265,18 +353,19 @@ void MrfEngine::choose(const VehicleState& self, double dt_s, ControlOutput& out
   const MrfParams& p = params_;
   Workspace& w = ws_;
   const Node& me = w.nodes[0];
-  w.energy = me.unary;
+  w.energy = me.live_unary;
   add_pair_energies(0, w.energy);
-  const double q_best = me.q.maxCoeff();
-  int chosen = 0;
-  for (int c = 0; c < padded_count_; ++c) {
-    if (me.allowed(c) > 0.0 && me.q(c) >= q_best * (1.0 - 1e-12)) {
-      chosen = c;
+  const double q_best = me.live_q.maxCoeff();
+  std::size_t chosen_live = 0;
+  for (std::size_t r = 0; r < me.live.size(); ++r) {
+    if (me.live_q(static_cast<Eigen::Index>(r)) >= q_best * (1.0 - 1e-12)) {
+      chosen_live = r;
       break;
     }
   }
+  const int chosen = me.live[chosen_live];
   out.chosen_index = chosen;
-  out.chosen_energy = w.energy(chosen);
+  out.chosen_energy = w.energy(static_cast<Eigen::Index>(chosen_live));
   out.braking = me.braking;
   out.feasible_count = static_cast<int>(me.allowed.sum());
 

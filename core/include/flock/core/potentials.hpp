@@ -5,6 +5,9 @@
 // metrics) and the MRF step's vectorised energies (double unary terms, float pair tables) call the
 // same templates. Angles are the callers' job: angle_between_rad here, and on the hot path
 // detail::fast_acos (A&S 4.4.46, within 2e-8 rad of std::acos) of the same clamped cosines.
+// exp is std::exp on scalars, Eigen's on double arrays, and detail::fast_exp on float arrays
+// (Cephes' expf, within 3 ulp); Ψ_align also takes the exp as an argument, which the pair tables
+// use for detail::SmallExp when its exponent is known to be small (fast_math.hpp).
 // Angle convention: the angle between two vectors is 0 when either has norm below 1e-9.
 
 #include "flock/core/detail/fast_math.hpp"
@@ -37,12 +40,19 @@ struct Divisor<float> {
   auto divide(const T& x) const { return x * inverse; }
 };
 
-/// exp of a scalar (std::exp) or, elementwise, of an Eigen array expression (a lazy expression).
+/// exp of a scalar (std::exp) or, elementwise, of an Eigen array expression (a lazy expression):
+/// Eigen's exp in double, detail::fast_exp (within 2 ulp of std::exp) in float.
 template <typename T>
 auto exp_of(const T& x) {
   if constexpr (std::is_arithmetic_v<T>) return std::exp(x);
+  else if constexpr (std::is_same_v<typename T::Scalar, float>) return detail::fast_exp(x);
   else return x.exp();
 }
+/// exp_of as a function object: the exp that the templates below use unless told otherwise.
+struct AnyExp {
+  template <typename T>
+  auto operator()(const T& x) const { return exp_of(x); }
+};
 }  // namespace detail
 
 /// The pair terms' coefficients in precision S (double: scalar API and unary energies; float: the
@@ -80,12 +90,13 @@ S separation_energy(const PairPotential<S>& k, S distance_m) {
   return distance_m < k.min_gap_m ? k.collision_penalty : attraction_repulsion(k, distance_m);
 }
 
-/// The same elementwise into `out` (a plain array distinct from `distance_m`), branch-free so
-/// Eigen vectorises it: out = Ψ_a + [d < 2·r_coll]·(penalty − Ψ_a).
+/// The same elementwise into `out` (a plain array distinct from `distance_m`), by a vectorised
+/// select (detail::select_below).
 template <typename S, typename ArrayT>
-void separation_energy(const PairPotential<S>& k, const ArrayT& distance_m, ArrayT& out) {
-  out = attraction_repulsion(k, distance_m);
-  out += detail::step_below(distance_m, k.min_gap_m) * (k.collision_penalty - out);
+inline void separation_energy(const PairPotential<S>& k, const ArrayT& distance_m, ArrayT& out) {
+  out = detail::select_below(distance_m, k.min_gap_m,
+                             ArrayT::Constant(distance_m.rows(), distance_m.cols(), k.collision_penalty),
+                             attraction_repulsion(k, distance_m));
 }
 
 /// |v_i'|·t_p/k_l: the factor of Δθ in Ψ_align's exponent, from the speed |v_i'|.
@@ -94,10 +105,11 @@ auto alignment_rate_per_rad(const PairPotential<S>& k, const T& speed_mps) {
   return speed_mps * k.alignment_s_per_m;
 }
 
-/// Ψ_align = exp(|v_i'|·t_p·Δθ/k_l)   (eq. velocity alignment), from Δθ and the factor above.
-template <typename T, typename U>
-auto alignment_from_angle(const T& angle_rad, const U& rate_per_rad) {
-  return detail::exp_of(angle_rad * rate_per_rad);
+/// Ψ_align = exp(|v_i'|·t_p·Δθ/k_l)   (eq. velocity alignment), from Δθ and the factor above;
+/// `exp` may be one for a known range of the exponent (detail::SmallExp, the MRF step's tables).
+template <typename T, typename U, typename Exp = detail::AnyExp>
+auto alignment_from_angle(const T& angle_rad, const U& rate_per_rad, Exp exp = {}) {
+  return exp(angle_rad * rate_per_rad);
 }
 
 /// exp(|u|/k_c): Ψ_acc's magnitude term, from |u|.
