@@ -40,7 +40,7 @@ VehicleNode::VehicleNode(const config::Preset& preset, VehicleOptions options, s
       obstacle_range_m_(preset.mrf.desired_distance_m()),
       sensing_radius_m_(preset.mrf.sensing_radius_m) {}
 
-VehicleNode::~VehicleNode() { participant_.reset(); }
+VehicleNode::~VehicleNode() { dds::close_and_reset(participant_); }
 
 std::expected<std::unique_ptr<VehicleNode>, dds::DdsError> VehicleNode::create(const dds::ParticipantOptions& dds,
                                                                            const config::Preset& preset,

@@ -32,7 +32,7 @@ SimNode::SimNode(const config::Preset& preset, SimOptions options)
       status_(options_.status_file),
       pose_to_command_us_(app::periodic_latency_histogram(preset.mrf.period_s)) {}
 
-SimNode::~SimNode() { participant_.reset(); }
+SimNode::~SimNode() { dds::close_and_reset(participant_); }
 
 std::expected<std::unique_ptr<SimNode>, std::string> SimNode::create(const dds::ParticipantOptions& dds,
                                                                      const config::Preset& preset,

@@ -94,7 +94,7 @@ TelloBridgeNode::TelloBridgeNode(TelloBridgeOptions options, tello::TelloDriver 
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
 TelloBridgeNode::~TelloBridgeNode() {
-  participant_.reset();
+  dds::close_and_reset(participant_);
   watchdog_.reset();
 }
 

@@ -318,7 +318,9 @@ detail::OwnerCheck Participant::owner_check(const std::string& topic) {
   };
 }
 
-Participant::~Participant() {
+Participant::~Participant() { close(); }
+
+void Participant::close() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

@@ -17,7 +17,7 @@ Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
       log_(app::make_logger("monitor")),
       rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
-Monitor::~Monitor() { participant_.reset(); }
+Monitor::~Monitor() { dds::close_and_reset(participant_); }
 
 std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds::ParticipantOptions& dds,
                                                                        const config::Preset& preset,

@@ -19,7 +19,7 @@ constexpr double kMonitorMetricsFreshS = 1.0;
 ViewNode::ViewNode(const config::Preset& preset)
     : preset_(preset), log_(app::make_logger("view")), rejects_(std::make_unique<dds::RejectLog>(log_)) {}
 
-ViewNode::~ViewNode() { participant_.reset(); }
+ViewNode::~ViewNode() { dds::close_and_reset(participant_); }
 
 std::expected<std::unique_ptr<ViewNode>, dds::DdsError> ViewNode::create(const dds::ParticipantOptions& dds,
                                                                          const config::Preset& preset) {

@@ -267,7 +267,14 @@ class CallbackListener final : public fdds::DataReaderListener {
 class Participant {
  public:
   static std::expected<std::unique_ptr<Participant>, DdsError> create(const ParticipantOptions& options);
+  /// close(), then the members go.
   ~Participant();
+  /// Deletes every DDS entity and the participant: once it returns, no listener callback runs.
+  /// Idempotent. An owner whose callbacks use this object calls it before it lets go of its
+  /// pointer: unique_ptr::reset() nulls the pointer first and then runs the destructor, so a
+  /// callback during that destructor read a null pointer (agents and the leader segfaulted on
+  /// stop, in pthread_mutex_lock at address 0x1c8).
+  void close();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
@@ -357,5 +364,12 @@ class Participant {
   WriterOwnership ownership_;
   std::unique_ptr<fdds::DomainParticipantListener> discovery_listener_;
 };
+
+/// Closes `participant` while the owner's pointer to it is still set, then deletes it: what every
+/// node's destructor does (Participant::close says why).
+inline void close_and_reset(std::unique_ptr<Participant>& participant) {
+  if (participant) participant->close();
+  participant.reset();
+}
 
 }  // namespace flock::dds
