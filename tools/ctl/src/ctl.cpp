@@ -68,6 +68,20 @@ struct Ctx {
   std::shared_ptr<spdlog::logger> log;
 };
 
+/// Closes the participant when it goes out of scope. Declared after the locals that a command's
+/// reader callbacks write to, so that no callback runs once they are gone: a state that arrived
+/// after send_mission had returned wrote into its freed map ("malloc(): unaligned tcache chunk
+/// detected", flock-ctl takeoff in a fresh clone's lab_natnet_loss).
+struct CloseOnExit {
+  Ctx& c;
+  explicit CloseOnExit(Ctx& ctx) : c(ctx) {}
+  CloseOnExit(const CloseOnExit&) = delete;
+  CloseOnExit& operator=(const CloseOnExit&) = delete;
+  ~CloseOnExit() {
+    if (c.participant) c.participant->close();
+  }
+};
+
 int connect(Ctx& c) {
   auto o = dds::apply_common_options(c.common, "flock-ctl");
   if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
@@ -105,6 +119,7 @@ int send_mission(Ctx& c, failsafe::Mission kind, const MissionArgs& a, const cor
   if (int rc = connect(c)) return rc;
   std::mutex states_mutex;
   std::map<std::uint32_t, msg::UavState> states;
+  const CloseOnExit close_first{c};  // before states and its mutex go
   dds::ReaderCallbacks<msg::UavState> state_cb;
   state_cb.on_sample = [&](const msg::UavState& s, const auto&) {
     std::lock_guard lock(states_mutex);
@@ -186,6 +201,7 @@ int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, 
   std::mutex m;
   int seen = 0;
   if (int rc = connect(c)) return rc;
+  const CloseOnExit close_first{c};  // before m, seen and stop go
   dds::ReaderCallbacks<Msg> cb;
   cb.on_sample = [&](const Msg& s, const auto&) {
     std::lock_guard lock(m);
@@ -196,7 +212,6 @@ int echo(Ctx& c, const std::function<std::string(const Msg&)>& show, int count, 
   };
   if (auto r = c.participant->make_reader<Msg>(cb); !r) return c.log->error("{}", r.error().message), 1;
   stop.wait_for(std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e9));
-  c.participant.reset();  // no callback may run once the locals it uses are gone
   return 0;
 }
 
@@ -204,6 +219,7 @@ int status(Ctx& c, double wait_s) {
   if (int rc = connect(c)) return rc;
   std::mutex m;
   std::map<std::uint32_t, msg::UavState> latest;
+  CloseOnExit close_first{c};  // before latest and m go
   dds::ReaderCallbacks<msg::UavState> cb;
   cb.on_sample = [&](const msg::UavState& s, const auto&) {
     std::lock_guard lock(m);
@@ -211,7 +227,7 @@ int status(Ctx& c, double wait_s) {
   };
   if (auto r = c.participant->make_reader<msg::UavState>(cb); !r) return c.log->error("{}", r.error().message), 1;
   std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
-  c.participant.reset();  // no callback may run once `latest` is gone
+  c.participant->close();  // no callback writes to `latest` while it is printed
   std::lock_guard lock(m);
   std::printf("%-4s %-8s %-10s %-14s %-28s %-24s %-8s %-8s %s\n", "id", "role", "mode", "reason", "position_enu_m",
               "velocity_enu_mps", "misses", "rejected", "neighbours");
