@@ -19,6 +19,10 @@ Monitor::Monitor(const config::Preset& preset, common::RunInfo info)
 
 Monitor::~Monitor() { dds::close_and_reset(participant_); }
 
+void Monitor::leave_domain() {
+  if (participant_) participant_->close();
+}
+
 std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds::ParticipantOptions& dds,
                                                                        const config::Preset& preset,
                                                                        common::RunInfo info) {

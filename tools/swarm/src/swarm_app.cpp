@@ -338,6 +338,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   auto extras = (*monitor)->extras();
   // Start-up: the last process spawned to every vehicle's state heard by the monitor.
   extras["discovery_s"] = start_timed_out ? std::numeric_limits<double>::quiet_NaN() : discovery_s;
+  (*monitor)->leave_domain();  // before the vehicles stop (Monitor::leave_domain says why)
   sup.reap();
   sup.stop_all();
   auto sup_written = write_supervisor_json(o.out_dir + "/supervisor.json", sup, faults, start_wall_s, interrupted);

@@ -51,6 +51,11 @@ class Monitor {
   void sample(double t_s, double now_s);
   Progress progress(double now_s) const;
   std::map<std::string, double> extras() const;
+  /// Leaves the DDS domain (no more samples; what was recorded stays). flock-swarm calls it
+  /// before it stops the vehicles: Fast DDS 2.9 (Debian's build keeps its assertions) once
+  /// aborted flock-swarm in its lease check of a participant that was leaving
+  /// (PDP::check_remote_participant_liveliness), before the run folder was written.
+  void leave_domain();
   const common::RunRecorder& recorder() const { return recorder_; }
   common::RunRecorder& recorder() { return recorder_; }
 
