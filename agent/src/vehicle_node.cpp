@@ -19,7 +19,7 @@ namespace {
 double wall_s() { return static_cast<double>(app::wall_now_ns()) * 1e-9; }
 /// A second writer of our own id silences our velocity commands until it has been quiet this long.
 constexpr double kDuplicateHoldoffS = 1.0;
-/// With spatial partitions: an own pose source not in the cells this long after the first own pose
+/// With spatial partitions: an own pose source not in them this long after the first own pose
 /// is taken for a source that never will be (warned once).
 constexpr double kForeignPoseSourceS = 2.0;
 /// A figure of the status file that was not measured: null in its JSON.
@@ -67,10 +67,15 @@ std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOp
   spatial_ = dds::spatial_partitions_on(preset_.cells, naming);
   log_->debug("{}", dds::describe_spatial(preset_.cells, naming));
   if (spatial_) {
-    // The swarm's partition until the first own pose says which cell this vehicle is in.
+    // The swarm's partition until the first own pose says which cell this vehicle is in, and
+    // until the own pose's writer is known to publish in this vehicle's pose partition.
     auto sub = participant_->make_subscriber({dds::dds_partition(naming)});
     if (!sub) return std::unexpected(sub.error());
     neighbour_subscriber_ = *sub;
+    auto own = participant_->make_subscriber(
+        {dds::pose_partition(naming, static_cast<std::uint32_t>(options_.id)), dds::dds_partition(naming)});
+    if (!own) return std::unexpected(own.error());
+    own_pose_subscriber_ = *own;
   }
 
   dds::ReaderCallbacks<msg::UavState> state_cb;
@@ -92,18 +97,30 @@ std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOp
     return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MocapPose> pose_cb;
-  pose_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info); };
+  pose_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info, true); };
   pose_cb.on_deadline_missed = [this](const auto& s) { on_pose_deadline_missed(s); };
   pose_cb.on_matched = [this](const auto& s) {
     if (s.current_count_change < 0) on_writer_unmatched(false, s.last_publication_handle);
   };
   // No DDS content filter ("id = N") on purpose: Fast DDS 2.9's SQL filter crashed the pose writers
   // (flock-mocap-bridge under ASan in DDSFilterExpression::evaluate; flock-sim once in release
-  // while a filtered reader's participant was being removed; cf. eProsima/Fast-DDS#4878). The pose
-  // of another id is dropped in on_pose instead.
-  if (auto r = participant_->make_reader<msg::MocapPose>(pose_cb, dds::with_deadline(deadline_s), neighbour_subscriber_);
+  // while a filtered reader's participant was being removed; cf. eProsima/Fast-DDS#4878). With
+  // spatial partitions the own pose has a partition of its own instead; a pose of another id that
+  // arrives here anyway (the swarm's partition, or no spatial partitions) is an airframe's.
+  if (auto r = participant_->make_reader<msg::MocapPose>(pose_cb, dds::with_deadline(deadline_s), own_pose_subscriber_);
       !r) {
     return std::unexpected(r.error());
+  }
+  if (spatial_) {
+    // The airframes of the block: the decimated copies in the cells (no deadline requested: a
+    // vehicle's own agent watches its pose; a copy's writer offers one of its own).
+    dds::ReaderCallbacks<msg::MocapPose> airframe_cb;
+    airframe_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info, false); };
+    airframe_cb.on_matched = [this](const auto& s) {
+      if (s.current_count_change < 0) on_writer_unmatched(false, s.last_publication_handle);
+    };
+    if (auto r = participant_->make_reader<msg::MocapPose>(airframe_cb, {}, neighbour_subscriber_); !r)
+      return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;
   mission_cb.on_sample = [this](const msg::MissionCommand& m, const auto& i) { on_mission(m, i); };
@@ -197,6 +214,11 @@ void VehicleNode::apply_cell_change() {
   auto partitions = dds::block_partitions(naming, *target);
   if (whole_swarm) partitions.push_back(dds::dds_partition(naming));
   auto sub = neighbour_subscriber_->set_partitions(partitions);
+  if (sub) {
+    std::vector<std::string> own{dds::pose_partition(naming, static_cast<std::uint32_t>(options_.id))};
+    if (whole_swarm) own.push_back(dds::dds_partition(naming));
+    sub = own_pose_subscriber_->set_partitions(own);
+  }
   auto pub = sub ? state_writer_->set_cell(*target) : std::expected<bool, dds::DdsError>(std::unexpected(sub.error()));
   std::lock_guard lock(mutex_);
   cell_move_failed_ = !pub;
@@ -210,14 +232,15 @@ void VehicleNode::apply_cell_change() {
                 dds::cell_partition(naming, *target));
   } else if (!applied_cell_) {
     log_->debug("first cell ({}, {}): reading its 3 x 3 block and the leader{}", target->ix, target->iy,
-                whole_swarm ? ", and the swarm partition until the own pose's source is known to publish in the cells" : "");
+                whole_swarm ? ", and the swarm partition until the own pose's source is known to publish in its pose partition" : "");
   }
-  if (applied_whole_swarm_ && !whole_swarm) log_->debug("the own pose's source publishes in the cells: reading only the block");
+  if (applied_whole_swarm_ && !whole_swarm)
+    log_->debug("the own pose's source publishes in the spatial partitions: reading only the block and the own pose's");
   applied_cell_ = target;
   applied_whole_swarm_ = whole_swarm;
 }
 
-void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info) {
+void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info, bool own_reader) {
   {
     std::lock_guard lock(mutex_);
     ++pose_rx_;
@@ -232,8 +255,9 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     other_pose_writer_[p.id()] = info.publication_handle;
     return;
   }
+  if (!own_reader) return;  // the own airframe's copy in the cells: the own pose comes at its full rate
   const std::optional<bool> source_in_cells =
-      spatial_ ? participant_->writer_in_cells(info.publication_handle) : std::optional<bool>();
+      spatial_ ? participant_->writer_in_spatial(info.publication_handle) : std::optional<bool>();
   {
     std::lock_guard lock(mutex_);
     own_pose_instance_ = info.instance_handle;

@@ -28,6 +28,11 @@ std::string cell_partition(const Naming& naming, std::int64_t ix, std::int64_t i
 }
 std::string leader_partition(const Naming& naming) { return naming.swarm + ".leader"; }
 std::string every_cell_partition(const Naming& naming) { return cell_partition_prefix(naming) + "*"; }
+std::string pose_partition_prefix(const Naming& naming) { return naming.swarm + ".p."; }
+std::string pose_partition(const Naming& naming, std::uint32_t id) {
+  return pose_partition_prefix(naming) + std::to_string(id);
+}
+std::string every_pose_partition(const Naming& naming) { return pose_partition_prefix(naming) + "*"; }
 
 std::expected<void, std::string> check_swarm_name(const Naming& naming) {
   const std::string& s = naming.swarm;

@@ -194,8 +194,9 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
     log->info("security: enclave '{}' ({})", options.security_enclave, enclave->subject);
   }
   // Every participant learns the remote writers' partitions: the owner check (security) and
-  // whether a vehicle's pose source publishes in the spatial cells (writer_in_cells).
-  if (!options.ros2_names) self->ownership_.set_cell_prefix(cell_partition_prefix(options.naming()));
+  // whether a vehicle's pose source publishes in the spatial partitions (writer_in_spatial).
+  if (!options.ros2_names)
+    self->ownership_.set_spatial_prefixes({cell_partition_prefix(options.naming()), pose_partition_prefix(options.naming())});
   self->discovery_listener_ = std::make_unique<DiscoveryListener>(self->ownership_);
   self->participant_ = factory->create_participant(options.domain_id, pqos, self->discovery_listener_.get(),
                                                    fdds::StatusMask::none());
@@ -272,10 +273,13 @@ std::expected<void, DdsError> PartitionedSubscriber::set_partitions(const std::v
   return {};
 }
 
-std::expected<PartitionedPublisher*, DdsError> Participant::make_publisher(const std::vector<std::string>& extra) {
+std::expected<PartitionedPublisher*, DdsError> Participant::make_publisher(const std::vector<std::string>& extra,
+                                                                         bool only_extra) {
   if (options_.ros2_names && !extra.empty())
     return std::unexpected(DdsError{DdsErrc::kBadOption, "ROS 2 names use no partitions: cannot publish in " + joined(extra)});
-  const auto base = base_publisher_partitions();
+  if (only_extra && extra.empty())
+    return std::unexpected(DdsError{DdsErrc::kBadOption, "a publisher of its own partitions alone needs at least one"});
+  const auto base = only_extra ? std::vector<std::string>{} : base_publisher_partitions();
   fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
   qos.partition() = partition_policy(base, extra);
   fdds::Publisher* raw = participant_->create_publisher(qos);
@@ -303,8 +307,8 @@ std::expected<PartitionedSubscriber*, DdsError> Participant::make_subscriber(con
   return own_subscribers_.back().get();
 }
 
-std::optional<bool> Participant::writer_in_cells(const fdds::InstanceHandle_t& writer) const {
-  return ownership_.in_cells(writer);
+std::optional<bool> Participant::writer_in_spatial(const fdds::InstanceHandle_t& writer) const {
+  return ownership_.in_spatial(writer);
 }
 
 detail::OwnerCheck Participant::owner_check(const std::string& topic) {

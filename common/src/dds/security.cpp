@@ -192,7 +192,8 @@ void WriterOwnership::set(const Handle& writer, const std::vector<std::string>& 
   Seen seen;
   for (const auto& p : partitions) {
     if (auto id = parse_vehicle_partition(p)) seen.ids.push_back(*id);
-    if (!cell_prefix_.empty() && p.starts_with(cell_prefix_)) seen.in_cells = true;
+    for (const auto& prefix : spatial_prefixes_)
+      if (p.starts_with(prefix)) seen.in_spatial = true;
   }
   std::lock_guard lock(mutex_);
   writers_[writer] = std::move(seen);
@@ -209,11 +210,11 @@ bool WriterOwnership::owns(const Handle& writer, std::uint32_t id) const {
   return it != writers_.end() && std::ranges::find(it->second.ids, id) != it->second.ids.end();
 }
 
-std::optional<bool> WriterOwnership::in_cells(const Handle& writer) const {
+std::optional<bool> WriterOwnership::in_spatial(const Handle& writer) const {
   std::lock_guard lock(mutex_);
   auto it = writers_.find(writer);
   if (it == writers_.end()) return std::nullopt;
-  return it->second.in_cells;
+  return it->second.in_spatial;
 }
 
 }  // namespace flock::dds

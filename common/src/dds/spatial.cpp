@@ -43,7 +43,12 @@ VehiclePoseWriters::VehiclePoseWriters(Participant& participant, const core::Cel
     : participant_(participant),
       cells_(cells),
       options_(std::move(options)),
-      on_(spatial_partitions_on(cells, participant.options().naming())) {}
+      airframe_options_(options_),
+      on_(spatial_partitions_on(cells, participant.options().naming())) {
+  // The decimated copy offers a deadline it keeps: three of its periods, or the poses' own if longer.
+  if (airframe_options_.deadline_s)
+    airframe_options_.deadline_s = std::max(*airframe_options_.deadline_s, 3.0 * kAirframePosePeriodS);
+}
 
 bool VehiclePoseWriters::write(msg::MocapPose& pose) {
   if (!on_) {
@@ -56,16 +61,38 @@ bool VehiclePoseWriters::write(msg::MocapPose& pose) {
   }
   auto it = by_id_.find(pose.id());
   if (it == by_id_.end()) {
-    auto w = CellWriter<msg::MocapPose>::create(participant_, cells_, options_);
+    auto pub = participant_.make_publisher({pose_partition(participant_.options().naming(), pose.id())});
+    if (!pub) return last_error_ = pub.error().message, false;
+    auto w = participant_.make_writer<msg::MocapPose>(options_, *pub);
     if (!w) return last_error_ = w.error().message, false;
-    it = by_id_.emplace(pose.id(), std::move(*w)).first;
+    it = by_id_.emplace(pose.id(), Vehicle{*w, std::nullopt, std::nullopt}).first;
   }
-  if (pose.tracking_valid()) {
-    const auto moved = it->second.move_to(pose.position_enu_m().x(), pose.position_enu_m().y());
+  Vehicle& v = it->second;
+  bool ok = v.own.write(pose);
+  const double x_m = pose.position_enu_m().x();
+  const double y_m = pose.position_enu_m().y();
+  const bool placed = pose.tracking_valid() && std::isfinite(x_m) && std::isfinite(y_m);
+  if (!v.airframe) {
+    if (!placed) return ok;  // no cell to put the copy in yet
+    const auto first = core::next_cell(std::nullopt, x_m, y_m, cells_);
+    if (!first) return ok;
+    auto w = CellWriter<msg::MocapPose>::create(participant_, cells_, airframe_options_, {}, *first);
+    if (!w) return last_error_ = w.error().message, false;
+    v.airframe.emplace(std::move(*w));
+  }
+  const std::int64_t stamp_ns = pose.stamp_ns();
+  const auto period_ns = static_cast<std::int64_t>(kAirframePosePeriodS * 1e9);
+  // Due by the stamps, with a tenth of the period to spare for their jitter (poses at 20 Hz give
+  // copies at 10 Hz); a stamp that went back (a restarted source, a clock step) starts again.
+  if (v.airframe_stamp_ns && stamp_ns >= *v.airframe_stamp_ns && stamp_ns - *v.airframe_stamp_ns < period_ns * 9 / 10)
+    return ok;
+  if (placed) {
+    const auto moved = v.airframe->move_to(x_m, y_m);
     if (!moved) last_error_ = moved.error().message;
     else if (*moved) ++changes_;
   }
-  return it->second.write(pose);
+  v.airframe_stamp_ns = stamp_ns;
+  return v.airframe->write(pose) && ok;
 }
 
 }  // namespace flock::dds

@@ -97,7 +97,10 @@ class VehicleNode {
   std::vector<core::Vec3> passive_airframes_locked(double now_s, bool planar) const;
   /// The vehicles with a pose but no state ever heard, as lost vehicles at their pose.
   std::vector<std::pair<std::uint32_t, core::OtherVehicle>> unseen_airframes_locked() const;
-  void on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info);
+  /// A pose from the own pose reader (`own_reader`: this vehicle's pose partition, or every pose
+  /// without spatial partitions) or from the airframe reader of the block (the decimated copies,
+  /// whose own-id sample is not the own pose).
+  void on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds::SampleInfo& info, bool own_reader);
   void on_pose_deadline_missed(const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s);
   void on_state(const msg::UavState& s, const eprosima::fastdds::dds::SampleInfo& info);
   void on_state_liveliness(const eprosima::fastdds::dds::LivelinessChangedStatus& s);
@@ -166,10 +169,10 @@ class VehicleNode {
   std::optional<core::Cell> cell_;            ///< this vehicle's cell (hysteresis rule), decided in on_pose
   std::optional<core::Cell> applied_cell_;    ///< the cell the subscriber and state writer are in
   bool cell_move_failed_ = false;             ///< the latest move failed: retried by the loop, not spun on
-  /// Whether the writer of this vehicle's own pose publishes in the cells (from discovery;
-  /// unknown until a pose of a discovered writer arrives). Until it is known to, the subscriber
-  /// also reads the swarm partition, where every pose source publishes: a source that does not
-  /// publish in the cells (another vendor's mocap node) keeps it so.
+  /// Whether the writer of this vehicle's own pose publishes in the spatial partitions (its pose
+  /// partition; from discovery; unknown until a pose of a discovered writer arrives). Until it is
+  /// known to, both subscribers also read the swarm partition, where every pose source publishes:
+  /// a source that does not publish in them (another vendor's mocap node) keeps it so.
   std::optional<bool> own_pose_in_cells_;
   bool foreign_pose_source_ = false;          ///< warned: the own pose's writer stays outside the cells
   std::optional<double> first_own_pose_s_;    ///< monotonic s
@@ -209,7 +212,8 @@ class VehicleNode {
 
   std::unique_ptr<dds::Participant> participant_;
   std::optional<dds::CellWriter<msg::UavState>> state_writer_;
-  dds::PartitionedSubscriber* neighbour_subscriber_ = nullptr;  ///< state and pose readers (spatial only)
+  dds::PartitionedSubscriber* neighbour_subscriber_ = nullptr;  ///< state and airframe readers (spatial only)
+  dds::PartitionedSubscriber* own_pose_subscriber_ = nullptr;   ///< the own pose reader (spatial only)
   dds::Writer<msg::VelocityCommand> command_writer_;
 };
 

@@ -32,6 +32,13 @@ std::string cell_partition_prefix(const Naming& naming);
 std::string cell_partition(const Naming& naming, std::int64_t ix, std::int64_t iy);
 std::string leader_partition(const Naming& naming);
 std::string every_cell_partition(const Naming& naming);
+/// Vehicle pose partitions (plain names only): "<swarm>.p.<id>", where flock-sim and
+/// flock-mocap-bridge publish vehicle id's pose at the full rate for that vehicle's own agent
+/// (the other agents get a decimated copy in the cells); "<swarm>.p." what each starts with;
+/// "<swarm>.p.*", a writer pattern that matches every one.
+std::string pose_partition_prefix(const Naming& naming);
+std::string pose_partition(const Naming& naming, std::uint32_t id);
+std::string every_pose_partition(const Naming& naming);
 /// Not empty; with ROS 2 names also a ROS 2 name token: letters, digits and '_', not starting
 /// with a digit, no "__" (ROS 2's topic name rules). The error names the bad value.
 std::expected<void, std::string> check_swarm_name(const Naming& naming);

@@ -307,8 +307,10 @@ class Participant {
     return Reader<Msg>(*r);
   }
 
-  /// A publisher of its own, in the participant's partitions plus `extra` (PartitionedPublisher).
-  std::expected<PartitionedPublisher*, DdsError> make_publisher(const std::vector<std::string>& extra);
+  /// A publisher of its own, in the participant's partitions plus `extra` (PartitionedPublisher);
+  /// with `only_extra`, in the `extra` ones alone (not empty: no publisher in the default partition).
+  std::expected<PartitionedPublisher*, DdsError> make_publisher(const std::vector<std::string>& extra,
+                                                                bool only_extra = false);
   /// A subscriber of its own, reading exactly `partitions` (PartitionedSubscriber).
   std::expected<PartitionedSubscriber*, DdsError> make_subscriber(const std::vector<std::string>& partitions);
 
@@ -317,10 +319,10 @@ class Participant {
   int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
   bool secure() const { return !options_.security_enclave.empty(); }
-  /// Whether a remote writer publishes in a spatial cell of this swarm ("<swarm>.c.*"), from
-  /// discovery; nullopt for a writer not discovered (yet). A sample's writer is its
-  /// SampleInfo::publication_handle.
-  std::optional<bool> writer_in_cells(const fdds::InstanceHandle_t& writer) const;
+  /// Whether a remote writer publishes in a spatial partition of this swarm (a cell, "<swarm>.c.*",
+  /// or a vehicle's pose partition, "<swarm>.p.*"), from discovery; nullopt for a writer not
+  /// discovered (yet). A sample's writer is its SampleInfo::publication_handle.
+  std::optional<bool> writer_in_spatial(const fdds::InstanceHandle_t& writer) const;
 
  private:
   explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}

@@ -53,26 +53,27 @@ std::optional<std::uint32_t> parse_vehicle_partition(std::string_view partition)
 
 /// What discovery says of each remote writer's partitions: which vehicle ids it may publish for
 /// (its "@v<N>" partitions, for the owner check of security), and whether it publishes in the
-/// swarm's spatial cells (a partition starting with cell_prefix, "<swarm>.c."; docs/swarm.md).
+/// swarm's spatial partitions (one starting with a spatial prefix: "<swarm>.c." of the cells or
+/// "<swarm>.p." of the vehicle poses; docs/swarm.md).
 /// Thread-safe: discovery and reader callbacks run on different Fast DDS threads.
 class WriterOwnership {
  public:
   using Handle = eprosima::fastrtps::rtps::InstanceHandle_t;
-  /// Before any set(): the prefix of the swarm's cell partitions (empty: none).
-  void set_cell_prefix(std::string prefix) { cell_prefix_ = std::move(prefix); }
+  /// Before any set(): the prefixes of the swarm's spatial partitions (none: no spatial partitions).
+  void set_spatial_prefixes(std::vector<std::string> prefixes) { spatial_prefixes_ = std::move(prefixes); }
   void set(const Handle& writer, const std::vector<std::string>& partitions);
   void remove(const Handle& writer);
   /// True if `writer` was seen in vehicle `id`'s partition.
   bool owns(const Handle& writer, std::uint32_t id) const;
-  /// Whether `writer` publishes in some cell partition; nullopt for a writer not (yet) discovered.
-  std::optional<bool> in_cells(const Handle& writer) const;
+  /// Whether `writer` publishes in some spatial partition; nullopt for a writer not (yet) discovered.
+  std::optional<bool> in_spatial(const Handle& writer) const;
 
  private:
   struct Seen {
     std::vector<std::uint32_t> ids;
-    bool in_cells = false;
+    bool in_spatial = false;
   };
-  std::string cell_prefix_;
+  std::vector<std::string> spatial_prefixes_;
   mutable std::mutex mutex_;
   std::map<Handle, Seen> writers_;
 };

@@ -36,19 +36,26 @@ std::vector<std::string> block_partitions(const Naming& naming, const core::Cell
 /// One writer of `Msg` on a publisher of its own that follows one vehicle from cell to cell: its
 /// partitions are the participant's plus that vehicle's cell (plus `fixed` ones, e.g. the leader's).
 /// move_to applies the hysteresis rule to a new position and moves the publisher when the cell
-/// changes; with cells off it stays in the participant's partitions.
+/// changes; with cells off it stays in the participant's partitions. With `initial`, a writer in
+/// `fixed` and that cell alone (not the participant's partitions), from the start.
 template <class Msg>
 class CellWriter {
  public:
   static std::expected<CellWriter, DdsError> create(Participant& participant, const core::CellParams& cells,
                                                     const EndpointOptions& options,
-                                                    std::vector<std::string> fixed = {}) {
+                                                    std::vector<std::string> fixed = {},
+                                                    std::optional<core::Cell> initial = {}) {
     CellWriter w;
     w.naming_ = participant.options().naming();
     w.cells_ = cells;
     w.on_ = spatial_partitions_on(cells, w.naming_);
     w.fixed_ = std::move(fixed);
-    auto pub = participant.make_publisher(w.fixed_);
+    std::vector<std::string> first = w.fixed_;
+    if (initial && w.on_) {
+      first.push_back(cell_partition(w.naming_, *initial));
+      w.cell_ = initial;
+    }
+    auto pub = participant.make_publisher(first, /*only_extra=*/initial && w.on_);
     if (!pub) return std::unexpected(pub.error());
     w.publisher_ = *pub;
     auto writer = participant.make_writer<Msg>(options, w.publisher_);
@@ -92,15 +99,25 @@ class CellWriter {
   std::uint64_t changes_ = 0;
 };
 
-/// The poses of many vehicles (flock-sim, flock-mocap-bridge): with spatial partitions, a
-/// CellWriter per vehicle, made at its first pose, each moving with its vehicle; without, one
-/// writer on the participant's publisher for all (as before cells). Not thread-safe.
+/// The decimated copy of every vehicle's pose in its cell (VehiclePoseWriters): at most one per
+/// this period and vehicle, by the poses' stamps. What the other agents read of a vehicle's pose:
+/// where its airframe is, should its state stop (10 Hz, two control periods at Δt = 0.05 s).
+inline constexpr double kAirframePosePeriodS = 0.1;
+
+/// The poses of many vehicles (flock-sim, flock-mocap-bridge). With spatial partitions, two writers
+/// per vehicle, made at its first pose: every pose through one in the participant's partitions (the
+/// swarm's: the tools and other vendors) and the vehicle's pose partition "<swarm>.p.<id>", which
+/// only that vehicle's agent reads; and one pose in kAirframePosePeriodS through a CellWriter in the
+/// cell of the vehicle's position alone, made at its first tracked, finite pose and moving with
+/// it, which the agents of the 3 × 3 blocks around read for the airframe. Without spatial
+/// partitions, one writer on the participant's publisher for all (as before cells). Not thread-safe.
 class VehiclePoseWriters {
  public:
   VehiclePoseWriters(Participant& participant, const core::CellParams& cells, EndpointOptions options);
-  /// Writes `pose` through its vehicle's writer, first moving it to the cell of the pose's position
-  /// (an untracked or non-finite pose does not move it). False if the write failed or the
-  /// vehicle's writer could not be made (the error is in last_error()).
+  /// Writes `pose` through its vehicle's writer, then, when its airframe copy is due, through its
+  /// cell writer, first moving that to the cell of the pose's position (an untracked or non-finite
+  /// pose does not move it). False if a write failed or a writer could not be made (the error is
+  /// in last_error()).
   bool write(msg::MocapPose& pose);
   bool spatial() const { return on_; }
   /// Cell changes of all vehicles so far.
@@ -108,12 +125,18 @@ class VehiclePoseWriters {
   const std::string& last_error() const { return last_error_; }
 
  private:
+  struct Vehicle {
+    Writer<msg::MocapPose> own;                        ///< every pose: "<swarm>", "<swarm>.p.<id>"
+    std::optional<CellWriter<msg::MocapPose>> airframe;  ///< the decimated copy, in its cell alone
+    std::optional<std::int64_t> airframe_stamp_ns;       ///< the stamp of the latest copy
+  };
   Participant& participant_;
   core::CellParams cells_;
   EndpointOptions options_;
+  EndpointOptions airframe_options_;
   bool on_;
   Writer<msg::MocapPose> shared_;
-  std::map<std::uint32_t, CellWriter<msg::MocapPose>> by_id_;
+  std::map<std::uint32_t, Vehicle> by_id_;
   std::uint64_t changes_ = 0;
   std::string last_error_;
 };
