@@ -260,6 +260,7 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
       spatial_ ? participant_->writer_in_spatial(info.publication_handle) : std::optional<bool>();
   {
     std::lock_guard lock(mutex_);
+    ++own_pose_rx_;
     own_pose_instance_ = info.instance_handle;
     if (source_in_cells) own_pose_in_cells_ = source_in_cells;
     // A pose writer of flock-sim or flock-mocap-bridge is announced before its first cell: so
@@ -718,6 +719,7 @@ void VehicleNode::write_status() {
   if (status_rx_s_ > 0.0 && span_s > 0.2) {
     status_.set("state_rx_per_s", static_cast<double>(state_rx_ - state_rx_at_status_) / span_s);
     status_.set("pose_rx_per_s", static_cast<double>(pose_rx_ - pose_rx_at_status_) / span_s);
+    status_.set("own_pose_rx_per_s", static_cast<double>(own_pose_rx_ - own_pose_rx_at_status_) / span_s);
     status_.set("state_rx_bytes_per_s", static_cast<double>(state_rx_bytes_ - state_bytes_at_status_) / span_s);
     status_.set("pose_rx_bytes_per_s", static_cast<double>(pose_rx_bytes_ - pose_bytes_at_status_) / span_s);
   }
@@ -725,6 +727,7 @@ void VehicleNode::write_status() {
     status_rx_s_ = now_s;
     state_rx_at_status_ = state_rx_;
     pose_rx_at_status_ = pose_rx_;
+    own_pose_rx_at_status_ = own_pose_rx_;
     state_bytes_at_status_ = state_rx_bytes_;
     pose_bytes_at_status_ = pose_rx_bytes_;
   }

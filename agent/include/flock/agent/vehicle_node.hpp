@@ -184,6 +184,7 @@ class VehicleNode {
   // received samples (all ids, before any filter), per status interval and in all
   std::uint64_t state_rx_ = 0, pose_rx_ = 0, state_rx_bytes_ = 0, pose_rx_bytes_ = 0;
   std::uint64_t state_rx_at_status_ = 0, pose_rx_at_status_ = 0, state_bytes_at_status_ = 0, pose_bytes_at_status_ = 0;
+  std::uint64_t own_pose_rx_ = 0, own_pose_rx_at_status_ = 0;  ///< own-id poses on the own pose reader
   double status_rx_s_ = 0.0;
   // own output memory
   core::Vec3 last_input_mps2_ = core::Vec3::Zero();
