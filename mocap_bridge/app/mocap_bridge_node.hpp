@@ -1,6 +1,6 @@
 #pragma once
-// MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writers (one
-// per vehicle in the cell of its position, dds::VehiclePoseWriters; one for all with cells off);
+// MocapBridgeNode: NatNet (Motive) -> DDS "pose". Owns the NatNetClient and the pose writers (two
+// per vehicle, its pose partition and a 10 Hz copy in its cell, dds::VehiclePoseWriters; one for all with cells off);
 // each tracked, mapped rigid body of a frame becomes one MocapPose sample in ENU (z up) with the
 // vehicle id from the body map and the PoseTracker's velocity (velocity_valid). Frames that do not
 // advance are dropped (a frozen stream goes silent); a frozen or jumping body is published with
@@ -58,7 +58,7 @@ class MocapBridgeNode {
   natnet::NatNetClient client_;
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<dds::Participant> participant_;
-  /// A writer per vehicle in the cell of its position (dds/spatial.hpp), or one for all with cells off.
+  /// Two writers per vehicle, its pose partition and its cell (dds/spatial.hpp), or one for all with cells off.
   std::optional<dds::VehiclePoseWriters> pose_writers_;
   app::RateLimiter limiter_{std::chrono::milliseconds(2000)};
   std::uint64_t poses_published_ = 0;

@@ -1,7 +1,7 @@
 #pragma once
 // flock-sim: stands in for the hardware of N vehicles. It integrates one vehicle model per id
-// (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate (a
-// writer per vehicle in the cell of its position, dds::VehiclePoseWriters, with spatial partitions) and
+// (sim/ "ideal" or "tello") in real time, publishes each vehicle's MocapPose at the pose rate (with
+// spatial partitions in its pose partition, and a 10 Hz copy in its cell: dds::VehiclePoseWriters) and
 // its VehicleStatus at 2 Hz, and applies the latest VelocityCommand of each id. A vehicle with no
 // command for command_timeout_s hovers, and lands after land_after_no_command_s; a command in mode LANDING makes it descend and land; an
 // EMERGENCY_STOP mission (or a command in mode EMERGENCY) stops it at once and drops it to the
@@ -98,7 +98,7 @@ class SimNode {
   app::LatencyHistogram command_transport_us_;
   app::LatencyHistogram pose_to_command_us_;
   std::unique_ptr<dds::Participant> participant_;
-  /// A writer per vehicle in the cell of its position (dds/spatial.hpp), or one for all with cells off.
+  /// Two writers per vehicle, its pose partition and its cell (dds/spatial.hpp), or one for all with cells off.
   std::optional<dds::VehiclePoseWriters> pose_writers_;
   bool pose_error_logged_ = false;
   dds::Writer<msg::VehicleStatus> status_writer_;
