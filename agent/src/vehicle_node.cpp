@@ -256,26 +256,28 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     return;
   }
   if (!own_reader) return;  // the own airframe's copy in the cells: the own pose comes at its full rate
-  const std::optional<bool> source_in_cells =
-      spatial_ ? participant_->writer_in_spatial(info.publication_handle) : std::optional<bool>();
+  const std::optional<bool> source_in_pose_partitions =
+      spatial_ ? participant_->writer_in_pose_partitions(info.publication_handle) : std::optional<bool>();
   {
     std::lock_guard lock(mutex_);
     ++own_pose_rx_;
     own_pose_instance_ = info.instance_handle;
-    if (source_in_cells) own_pose_in_cells_ = source_in_cells;
-    // A pose writer of flock-sim or flock-mocap-bridge is announced before its first cell: so
-    // "not in the cells" is a foreign source only once it lasts (warned once, then kept quiet).
+    if (source_in_pose_partitions) own_pose_in_partition_ = source_in_pose_partitions;
+    // A pose writer seen "not in the pose partitions" is a foreign source only once it lasts (an
+    // agent's first poses may come from the swarm's partition before discovery has told it all;
+    // warned once, then kept quiet).
     const double now_s = mono_now_s();
     if (!first_own_pose_s_) first_own_pose_s_ = now_s;
-    if (own_pose_in_cells_ == std::optional<bool>(false) && !foreign_pose_source_ &&
+    if (own_pose_in_partition_ == std::optional<bool>(false) && !foreign_pose_source_ &&
         now_s - *first_own_pose_s_ > kForeignPoseSourceS) {
       foreign_pose_source_ = true;
-      log_->warn("the own pose comes from a writer that does not publish in the spatial partitions (a pose source "
+      log_->warn("the own pose comes from a writer that does not publish in its pose partition '{}' (a pose source "
                  "other than flock-sim and flock-mocap-bridge?): reading the whole swarm partition '{}' as well, "
                  "so traffic per agent is O(N) (docs/swarm.md, \"Spatial partitions\")",
+                 dds::pose_partition(participant_->options().naming(), static_cast<std::uint32_t>(options_.id)),
                  dds::dds_partition(participant_->options().naming()));
     }
-    read_whole_swarm_ = own_pose_in_cells_ != std::optional<bool>(true);
+    read_whole_swarm_ = own_pose_in_partition_ != std::optional<bool>(true);
   }
   if (auto bad = dds::validate(p, limits_)) {
     rejects_.reject("pose", p.id(), *bad);

@@ -194,9 +194,9 @@ std::expected<std::unique_ptr<Participant>, DdsError> Participant::create(
     log->info("security: enclave '{}' ({})", options.security_enclave, enclave->subject);
   }
   // Every participant learns the remote writers' partitions: the owner check (security) and
-  // whether a vehicle's pose source publishes in the spatial partitions (writer_in_spatial).
-  if (!options.ros2_names)
-    self->ownership_.set_spatial_prefixes({cell_partition_prefix(options.naming()), pose_partition_prefix(options.naming())});
+  // whether a vehicle's pose source publishes in the vehicles' pose partitions
+  // (writer_in_pose_partitions).
+  if (!options.ros2_names) self->ownership_.set_spatial_prefixes({pose_partition_prefix(options.naming())});
   self->discovery_listener_ = std::make_unique<DiscoveryListener>(self->ownership_);
   self->participant_ = factory->create_participant(options.domain_id, pqos, self->discovery_listener_.get(),
                                                    fdds::StatusMask::none());
@@ -307,7 +307,7 @@ std::expected<PartitionedSubscriber*, DdsError> Participant::make_subscriber(con
   return own_subscribers_.back().get();
 }
 
-std::optional<bool> Participant::writer_in_spatial(const fdds::InstanceHandle_t& writer) const {
+std::optional<bool> Participant::writer_in_pose_partitions(const fdds::InstanceHandle_t& writer) const {
   return ownership_.in_spatial(writer);
 }
 

@@ -169,12 +169,12 @@ class VehicleNode {
   std::optional<core::Cell> cell_;            ///< this vehicle's cell (hysteresis rule), decided in on_pose
   std::optional<core::Cell> applied_cell_;    ///< the cell the subscriber and state writer are in
   bool cell_move_failed_ = false;             ///< the latest move failed: retried by the loop, not spun on
-  /// Whether the writer of this vehicle's own pose publishes in the spatial partitions (its pose
-  /// partition; from discovery; unknown until a pose of a discovered writer arrives). Until it is
+  /// Whether the writer of this vehicle's own pose publishes in the vehicles' pose partitions (from
+  /// discovery; unknown until a pose of a discovered writer arrives). Until it is
   /// known to, both subscribers also read the swarm partition, where every pose source publishes:
   /// a source that does not publish in them (another vendor's mocap node) keeps it so.
-  std::optional<bool> own_pose_in_cells_;
-  bool foreign_pose_source_ = false;          ///< warned: the own pose's writer stays outside the cells
+  std::optional<bool> own_pose_in_partition_;
+  bool foreign_pose_source_ = false;          ///< warned: the own pose's writer stays outside the pose partitions
   std::optional<double> first_own_pose_s_;    ///< monotonic s
   bool read_whole_swarm_ = true;              ///< the swarm partition is wanted as well as the block
   bool applied_whole_swarm_ = true;           ///< the subscriber reads the swarm partition now

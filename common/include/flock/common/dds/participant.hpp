@@ -319,10 +319,12 @@ class Participant {
   int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
   bool secure() const { return !options_.security_enclave.empty(); }
-  /// Whether a remote writer publishes in a spatial partition of this swarm (a cell, "<swarm>.c.*",
-  /// or a vehicle's pose partition, "<swarm>.p.*"), from discovery; nullopt for a writer not
-  /// discovered (yet). A sample's writer is its SampleInfo::publication_handle.
-  std::optional<bool> writer_in_spatial(const fdds::InstanceHandle_t& writer) const;
+  /// Whether a remote writer publishes in a vehicle pose partition of this swarm ("<swarm>.p.*"),
+  /// from discovery; nullopt for a writer not discovered (yet). A sample's writer is its
+  /// SampleInfo::publication_handle. (A pose writer in the cells alone, as flock-sim's and
+  /// flock-mocap-bridge's were before the pose partitions, is not: its agent keeps reading the
+  /// swarm's partition, where that writer publishes too.)
+  std::optional<bool> writer_in_pose_partitions(const fdds::InstanceHandle_t& writer) const;
 
  private:
   explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}

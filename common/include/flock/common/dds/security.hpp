@@ -53,8 +53,8 @@ std::optional<std::uint32_t> parse_vehicle_partition(std::string_view partition)
 
 /// What discovery says of each remote writer's partitions: which vehicle ids it may publish for
 /// (its "@v<N>" partitions, for the owner check of security), and whether it publishes in the
-/// swarm's spatial partitions (one starting with a spatial prefix: "<swarm>.c." of the cells or
-/// "<swarm>.p." of the vehicle poses; docs/swarm.md).
+/// swarm's spatial partitions (one starting with a given prefix: the participant gives
+/// "<swarm>.p.", that of the vehicle pose partitions; docs/swarm.md).
 /// Thread-safe: discovery and reader callbacks run on different Fast DDS threads.
 class WriterOwnership {
  public:
