@@ -9,6 +9,7 @@ add_library(flock_dds STATIC
   src/dds/names.cpp
   src/dds/security.cpp
   src/dds/spatial.cpp
+  src/dds/peer_health.cpp
 )
 add_library(flock::dds ALIAS flock_dds)
 target_include_directories(flock_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -38,7 +38,8 @@ int vehicle_main(int argc, char** argv, core::Role role) {
   app::install_stop_handlers(stop);  // before any thread
 
   auto participant = dds::apply_common_options(
-      common, leader ? std::string("flock-leader") : "flock-agent-" + std::to_string(options.id));
+      common, leader ? std::string("flock-leader") : "flock-agent-" + std::to_string(options.id),
+      dds::RecoveryRank::kVehicle);
   if (!participant) return std::fprintf(stderr, "%s\n", participant.error().c_str()), to_int(ExitCode::kBadInput);
   auto log = app::make_logger(std::string(node_name(role)) + "." + std::to_string(options.id));
   auto preset = dds::load_preset(common);

@@ -366,7 +366,9 @@ void VehicleNode::on_state(const msg::UavState& s, const fdds::SampleInfo& info)
   auto it = others_.find(s.id());
   if (it != others_.end()) {
     Other& o = it->second;
-    if (o.alive && o.writer != info.publication_handle && now - o.rx_s <= preset_.failsafe.neighbour_timeout_s) {
+    // A new writer of the same process is that process's re-created participant (Participant::recreate).
+    if (o.alive && o.writer != info.publication_handle && !dds::same_process(o.writer, info.publication_handle) &&
+        now - o.rx_s <= preset_.failsafe.neighbour_timeout_s) {
       rejects_.reject("state", s.id(),
                       {dds::RejectReason::kDuplicateId, "two writers publish this id; keeping the first"});
       return;
@@ -688,6 +690,7 @@ VehicleNode::Outgoing VehicleNode::outgoing_locked(const core::Vec3& v, const co
 }
 
 void VehicleNode::write_status() {
+  dds::report_peers(*participant_, status_);
   std::lock_guard lock(mutex_);
   status_.set("node", std::string(node_name(role_)));
   status_.set("id", options_.id);
@@ -702,8 +705,21 @@ void VehicleNode::write_status() {
     status_.set("rejected_" + std::string(dds::to_string(r)), static_cast<double>(rejects_.count(r)));
   }
   int alive = 0;
-  for (const auto& [id, o] : others_) alive += (o.alive && !o.dropped) ? 1 : 0;
+  common::Json alive_ids = common::Json::array();
+  for (const auto& [id, o] : others_) {
+    if (!o.alive || o.dropped) continue;
+    ++alive;
+    alive_ids.push_back(id);
+  }
   status_.set("others_alive", alive);
+  status_.set_json("others_alive_ids", std::move(alive_ids));
+  // Airframes with a pose but no state ever heard (e.g. a pair whose secure handshake has not
+  // completed): obstacles in the clique.
+  common::Json unseen_ids = common::Json::array();
+  for (const auto& [id, unseen] : unseen_airframes_locked()) unseen_ids.push_back(id);
+  unseen_airframes_max_ = std::max(unseen_airframes_max_, unseen_ids.size());
+  status_.set_json("unseen_airframe_ids", std::move(unseen_ids));
+  status_.set("unseen_airframes_max", static_cast<double>(unseen_airframes_max_));
   status_.set("commanding", commanding_locked(mono_now_s()) ? 1.0 : 0.0);
   status_.set("duplicate_writer_seen", duplicate_seen_ ? 1.0 : 0.0);
   status_.set("spatial_partitions", spatial_ ? 1.0 : 0.0);

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     if (!v) return std::fprintf(stderr, "%s\n", v.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     n.version_override = *v;
   }
-  auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge");
+  auto dds = flock::dds::apply_common_options(common, "flock-mocap-bridge", flock::dds::RecoveryRank::kSource);
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   // The preset's [dds] keys place the poses in spatial partitions, as the agents read them.
   auto preset = flock::dds::load_preset(common);

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     if (!drop) return std::fprintf(stderr, "%s\n", drop.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     options.drop_pose_after_start_s[drop->first] = drop->second;
   }
-  auto dds = flock::dds::apply_common_options(common, "flock-sim");
+  auto dds = flock::dds::apply_common_options(common, "flock-sim", flock::dds::RecoveryRank::kSource);
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto preset = flock::dds::load_preset(common);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);

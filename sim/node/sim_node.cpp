@@ -251,6 +251,7 @@ void SimNode::write_status() {
     status_.set("vehicle_" + std::to_string(v.id) + "_emergency_ignored", static_cast<double>(v.emergency_ignored));
   }
   status_.set("landed", landed);
+  dds::report_peers(*participant_, status_);
   status_.write();
 }
 

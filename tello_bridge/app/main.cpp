@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     if (!drone) return std::fprintf(stderr, "%s\n", drone.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
     d.drones.push_back(*drone);
   }
-  auto dds = flock::dds::apply_common_options(common, "flock-tello-bridge");
+  auto dds = flock::dds::apply_common_options(common, "flock-tello-bridge", flock::dds::RecoveryRank::kSource);
   if (!dds) return std::fprintf(stderr, "%s\n", dds.error().c_str()), flock::to_int(flock::ExitCode::kBadInput);
   auto preset = flock::dds::load_preset(common);
   if (!preset) return std::fprintf(stderr, "%s\n", preset.error().message.c_str()), flock::to_int(flock::ExitCode::kBadInput);

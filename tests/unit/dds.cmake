@@ -4,7 +4,8 @@ add_executable(flock_dds_unit_tests
   ${CMAKE_CURRENT_LIST_DIR}/dds/validation_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dds/mission_gate_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/dds/names_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/dds/latency_histogram_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/dds/latency_histogram_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dds/peer_health_test.cpp)
 target_link_libraries(flock_dds_unit_tests PRIVATE flock::dds GTest::gtest_main)
 gtest_discover_tests(flock_dds_unit_tests PROPERTIES LABELS "unit;dds")
 

@@ -42,6 +42,17 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
                "Refuse to start without a --security enclave (also $FLOCK_REQUIRE_SECURITY=1, or "
                "require-security = true in a --config file)")
       ->envname("FLOCK_REQUIRE_SECURITY");
+  app.add_option("--handshake-stall-s", o.handshake_stall_s,
+                 "With --security: a peer still not authenticated this long after its discovery is logged, and "
+                 "the stalled handshake healed by re-creating a participant (docs/security.md)")
+      ->capture_default_str()
+      ->check(app::finite_in(1.0, 600.0));
+  app.add_option("--dds-stall-handshake-with", o.stall_handshake_with,
+                 "Fault injection: drop every DDS-Security handshake message this process sends to the participant "
+                 "named NAME (e.g. flock-agent-3), so that the pair never authenticates (needs a UDP-only profile)");
+  app.add_flag("--dds-stall-handshake-once", o.stall_handshake_once,
+               "Fault injection: with --dds-stall-handshake-with, only this process's first participant drops them "
+               "(a re-created one heals the pair)");
 }
 
 std::expected<config::Preset, config::ConfigError> load_preset(const CommonOptions& o) {
@@ -52,7 +63,7 @@ std::expected<config::Preset, config::ConfigError> load_preset(const CommonOptio
 }
 
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& o,
-                                                                    const std::string& node_name) {
+                                                                    const std::string& node_name, RecoveryRank rank) {
   if (auto lvl = app::set_log_level(o.log_level); !lvl) return std::unexpected(lvl.error());
   if (auto named = check_swarm_name(Naming{o.ros2_names, o.swarm}); !named) return std::unexpected(named.error());
   if (o.require_security && o.security_enclave.empty()) {
@@ -70,6 +81,12 @@ std::expected<ParticipantOptions, std::string> apply_common_options(const Common
   p.drop_data_percent = o.drop_data_percent;
   p.state_delay_s = o.state_delay_s;
   p.security_enclave = o.security_enclave;
+  p.recovery_rank = rank;
+  p.handshake_stall_s = o.handshake_stall_s;
+  p.stall_handshake_with = o.stall_handshake_with;
+  p.stall_handshake_once = o.stall_handshake_once;
+  if (o.stall_handshake_once && o.stall_handshake_with.empty())
+    return std::unexpected(node_name + ": --dds-stall-handshake-once needs --dds-stall-handshake-with NAME");
   return p;
 }
 

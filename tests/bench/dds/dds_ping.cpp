@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   flock::app::StopSignal stop;  // before the node: it outlives the node's callbacks
   flock::app::install_stop_handlers(stop);  // before any thread
   registerflock_msgsTypes();  // before any participant: the SQL filter looks the types up
-  auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping");
+  auto opts = flock::dds::apply_common_options(common, pong ? "flock-dds-pong" : "flock-dds-ping",
+                                                      flock::dds::RecoveryRank::kTool);
   if (!opts) return std::fprintf(stderr, "%s\n", opts.error().c_str()), 2;
   auto p = flock::dds::Participant::create(*opts);
   if (!p) return std::fprintf(stderr, "%s\n", p.error().message.c_str()), 1;

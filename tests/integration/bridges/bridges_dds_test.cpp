@@ -373,11 +373,7 @@ TEST(BridgesDds, RestartedTelloBridgeDoesNotReplayAStaleTakeoff) {
   auto dds = participant("bridges-test-stale");
   ASSERT_TRUE(dds);
   auto mission = dds->make_writer<msg::MissionCommand>().value();
-  auto matched = [&] {
-    fdds::PublicationMatchedStatus st;
-    mission.raw()->get_publication_matched_status(st);
-    return st;
-  };
+  auto matched = [&] { return mission.matched_status(); };
   auto sut_args = std::vector<std::string>{FLOCK_TELLO_BRIDGE_EXE, "--drone", "2=127.0.0.2", "--tello-port",
                                            std::to_string(tello.port()), "--state-port", std::to_string(state_port),
                                            "--local-ip", "127.0.0.1"};

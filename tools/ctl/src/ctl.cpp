@@ -33,14 +33,13 @@ std::string vec(const msg::Vector3& v) { return fmt::format("({:.3f}, {:.3f}, {:
 std::string mode(msg::Mode m) { return std::string(failsafe::to_string(dds::from_msg(m))); }
 
 /// Waits until the writer's matched-reader count is >= expect, or has not changed for settle_s.
-int wait_for_readers(fdds::DataWriter* w, int expect, double max_wait_s, double settle_s = 0.7) {
+template <class Msg>
+int wait_for_readers(const dds::Writer<Msg>& w, int expect, double max_wait_s, double settle_s = 0.7) {
   const auto t0 = Clock::now();
   int last = -1;
   auto changed = t0;
   while (true) {
-    fdds::PublicationMatchedStatus st;
-    w->get_publication_matched_status(st);
-    const int n = st.current_count;
+    const int n = w.matched_readers();
     if (n != last) {
       last = n;
       changed = Clock::now();
@@ -83,7 +82,7 @@ struct CloseOnExit {
 };
 
 int connect(Ctx& c) {
-  auto o = dds::apply_common_options(c.common, "flock-ctl");
+  auto o = dds::apply_common_options(c.common, "flock-ctl", dds::RecoveryRank::kTool);
   if (!o) return std::fprintf(stderr, "%s\n", o.error().c_str()), 2;
   c.log = app::make_logger("ctl");
   auto p = dds::Participant::create(*o);
@@ -128,7 +127,7 @@ int send_mission(Ctx& c, failsafe::Mission kind, const MissionArgs& a, const cor
   if (auto r = c.participant->make_reader<msg::UavState>(state_cb); !r) return c.log->error("{}", r.error().message), 1;
   auto w = c.participant->make_writer<msg::MissionCommand>();
   if (!w) return c.log->error("{}", w.error().message), 1;
-  const int readers = wait_for_readers(w->raw(), a.expect_readers, a.wait_s);
+  const int readers = wait_for_readers(*w, a.expect_readers, a.wait_s);
   if (readers == 0) c.log->warn("no mission reader matched within {:.1f} s; sending anyway", a.wait_s);
   const auto offset_ns = static_cast<std::int64_t>(std::llround(a.stamp_offset_s * 1e9));
   msg::MissionCommand m;
@@ -140,8 +139,7 @@ int send_mission(Ctx& c, failsafe::Mission kind, const MissionArgs& a, const cor
   const std::int64_t sent_ns = app::wall_now_ns();
   m.stamp_ns(sent_ns + offset_ns);
   if (!w->write(m)) return c.log->error("write failed"), 1;
-  const bool acked = w->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0)) ==
-                     ReturnCode_t::RETCODE_OK;
+  const bool acked = w->wait_for_acknowledgments(3.0);
   const std::string name = std::string(failsafe::to_string(kind));
   std::printf("%s sent to %s at wall %.6f s; %d reader(s) matched, %s\n", name.c_str(),
               a.id == 0 ? "all" : fmt::format("vehicle {}", a.id).c_str(), static_cast<double>(sent_ns) * 1e-9, readers,
@@ -257,7 +255,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   };
   const double value = kind == "nan" ? nan : kind == "range" ? 1e6 : 0.5;
   const std::uint32_t sample_id = kind == "bad-id" ? 9999u : id;
-  auto wait_match = [&](fdds::DataWriter* w) { wait_for_readers(w, 0, 3.0); };
+  auto wait_match = [&](const auto& w) { wait_for_readers(w, 0, 3.0); };
   // Poses and states also go to every cell ("<swarm>.c.*"), and poses to every vehicle's pose
   // partition ("<swarm>.p.*"): the agents read others' from the cells around them and their own
   // from its partition (spatial partitions, docs/swarm.md), wherever they are.
@@ -277,7 +275,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   if (topic == "pose") {
     auto w = c.participant->make_writer<msg::MocapPose>(kOfferedDeadline, everywhere);
     if (!w) return c.log->error("{}", w.error().message), 1;
-    wait_match(w->raw());
+    wait_match(*w);
     for (int i = 0; i < count; ++i) {
       msg::MocapPose p;
       p.id(sample_id);
@@ -300,7 +298,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   } else if (topic == "state") {
     auto w = c.participant->make_writer<msg::UavState>(kOfferedDeadline, everywhere);
     if (!w) return c.log->error("{}", w.error().message), 1;
-    wait_match(w->raw());
+    wait_match(*w);
     for (int i = 0; i < count; ++i) {
       msg::UavState s;
       s.id(sample_id);
@@ -314,7 +312,7 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   } else if (topic == "velocity_command") {
     auto w = c.participant->make_writer<msg::VelocityCommand>(kOfferedDeadline);
     if (!w) return c.log->error("{}", w.error().message), 1;
-    wait_match(w->raw());
+    wait_match(*w);
     for (int i = 0; i < count; ++i) {
       msg::VelocityCommand v;
       v.id(sample_id);

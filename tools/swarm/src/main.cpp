@@ -15,11 +15,19 @@ int main(int argc, char** argv) {
   app.add_option("--controller", o.controller, "mrf or vasarhelyi (default: the preset's)");
   app.add_option("--pose-rate-hz", o.pose_rate_hz, "Sim pose rate (0: one per control period)")
       ->check(flock::app::finite_in(0.0, 1000.0));
-  app.add_option("--start-timeout-s", o.start_timeout_s, "Wait this long for every vehicle before START")
+  app.add_option("--start-timeout-s", o.start_timeout_s,
+                 "Wait this long for every vehicle before START; then name each missing one and why, and exit 1")
       ->capture_default_str()->check(flock::app::finite_in(0.1, 600.0));
+  app.add_option("--allow-missing", o.allow_missing,
+                 "Send START after --start-timeout-s with at most this many vehicles missing (named in the log)")
+      ->capture_default_str()->check(CLI::Range(0, 199));
+  app.add_option("--start-stagger-s", o.start_stagger_s, "Seconds between two processes' starts (0: all at once)")
+      ->capture_default_str()->check(flock::app::finite_in(0.0, 10.0));
   app.add_option("--bin-dir", o.bin_dir, "Where flock-sim/-leader/-agent live (default: next to flock-swarm)");
   app.add_option("--fault", o.faults, "Fault injection T:kill:ID, T:restart:ID or T:drop-pose:ID (T s after START)");
   app.add_option("--agent-arg", o.agent_args, "Extra flag passed to every agent (repeatable)");
+  app.add_option("--vehicle-arg", o.vehicle_args,
+                 "N=FLAG: an extra flag for vehicle N alone, e.g. 3=--log-level=debug (repeatable)");
   app.add_flag("--attach", o.attach, "Start no process: monitor a swarm started elsewhere, send START, record");
   app.add_flag("--secure", o.secure,
                "DDS-Security: a throwaway keystore for this run (deleted at the end), an enclave per process "

@@ -43,6 +43,7 @@ std::expected<std::unique_ptr<Monitor>, dds::DdsError> Monitor::create(const dds
     std::lock_guard lock(raw->mutex_);
     auto it = raw->seen_.find(s.id());
     if (it != raw->seen_.end() && it->second.writer != info.publication_handle &&
+        !dds::same_process(it->second.writer, info.publication_handle) &&
         now - it->second.rx_s <= raw->preset_.failsafe.neighbour_timeout_s) {
       raw->rejects_->reject("state", s.id(), {dds::RejectReason::kDuplicateId, "two writers publish this id"});
       return;
@@ -102,6 +103,29 @@ int Monitor::vehicles_alive(double now_s) const {
   int n = 0;
   for (const auto& [id, s] : seen_) n += now_s - s.rx_s <= 1.0 ? 1 : 0;
   return n;
+}
+
+std::string Monitor::why_missing(std::uint32_t id, const std::string& participant_name, double now_s) const {
+  {
+    std::lock_guard lock(mutex_);
+    if (auto it = seen_.find(id); it != seen_.end() && now_s - it->second.rx_s <= 1.0) return {};
+  }
+  std::optional<dds::PeerView> peer;
+  for (const auto& p : participant_->peers())
+    if (p.id.name == participant_name) peer = p;
+  if (!peer) return "its participant '" + participant_name + "' was never discovered by the monitor";
+  if (peer->state == dds::PeerState::kPending)
+    return fmt::format("discovered ({}) but not authenticated with the monitor for {:.0f} s", peer->id.guid,
+                       peer->since_s);
+  if (peer->state == dds::PeerState::kRefused)
+    return fmt::format("refused by the monitor's access control ({}, {})", peer->id.guid,
+                       peer->id.subject.empty() ? "no subject" : peer->id.subject);
+  std::lock_guard lock(mutex_);
+  if (auto it = posed_.find(id); it == posed_.end() || now_s - it->second.rx_s > 1.0)
+    return "its participant is " + std::string(dds::to_string(peer->state)) + ", but no pose of vehicle " +
+           std::to_string(id) + " is heard (the pose source)";
+  return "its participant is " + std::string(dds::to_string(peer->state)) + " and its pose is heard, but no state "
+         "of it (see its log and status file)";
 }
 
 void Monitor::sample(double t_s, double now_s) {

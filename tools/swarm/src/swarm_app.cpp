@@ -10,25 +10,41 @@
 #include "flock/swarm/supervisor.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace flock::swarm {
 namespace {
 
-// --secure starts the children this far apart. Fast DDS 2.9's authentication handshake can stall
-// for good between two participants that start at the same moment on a loaded host (seen: 7
-// vehicles started together, 2-core machine, some pairs never authenticated, so some vehicles did
-// not see each other or the START; 0.5 s apart, a few pairs still; 1 s apart, every pair authenticated
-// in every run (docs/security.md).
-constexpr std::chrono::milliseconds kSecureStartStagger{1000};
-
 std::string vehicle_name(int id) { return id == 1 ? "leader" : "agent-" + std::to_string(id); }
+/// The vehicles whose status file (written about once a second) does not yet show every other
+/// vehicle's state, each with the ids it does not see; a missing or unreadable file counts as none seen.
+std::vector<std::pair<int, std::vector<int>>> not_seeing_all(const std::string& status_dir, int vehicles) {
+  std::vector<std::pair<int, std::vector<int>>> out;
+  for (int id = 1; id <= vehicles; ++id) {
+    std::set<int> seen;
+    std::ifstream in(status_dir + vehicle_name(id) + ".json");
+    const common::Json doc = common::Json::parse(in, nullptr, false);
+    if (!doc.is_discarded() && doc.contains("others_alive_ids") && doc["others_alive_ids"].is_array())
+      for (const auto& v : doc["others_alive_ids"])
+        if (v.is_number_integer()) seen.insert(v.get<int>());
+    std::vector<int> unseen;
+    for (int other = 1; other <= vehicles; ++other)
+      if (other != id && !seen.contains(other)) unseen.push_back(other);
+    if (!unseen.empty()) out.emplace_back(id, std::move(unseen));
+  }
+  return out;
+}
+
+/// The participant name the vehicle's process announces (vehicle_main.cpp).
+std::string participant_name(int id) { return id == 1 ? "flock-leader" : "flock-agent-" + std::to_string(id); }
 
 std::vector<std::string> common_args(const dds::CommonOptions& c) {
   std::vector<std::string> a{"--domain", std::to_string(c.domain_id), "--swarm", c.swarm, "--dds-profile",
@@ -46,6 +62,7 @@ std::vector<std::string> common_args(const dds::CommonOptions& c) {
   if (c.require_security) a.push_back("--require-security");
   if (c.drop_data_percent > 0) a.insert(a.end(), {"--dds-drop-data-percent", std::to_string(c.drop_data_percent)});
   if (c.state_delay_s > 0) a.insert(a.end(), {"--dds-state-delay-s", fmt::format("{}", c.state_delay_s)});
+  a.insert(a.end(), {"--handshake-stall-s", fmt::format("{}", c.handshake_stall_s)});
   return a;
 }
 
@@ -169,7 +186,7 @@ std::expected<Fault, std::string> parse_fault(const std::string& text) {
 }
 
 int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
-  auto dds_opts = dds::apply_common_options(o.common, "flock-swarm");
+  auto dds_opts = dds::apply_common_options(o.common, "flock-swarm", dds::RecoveryRank::kTool);
   if (!dds_opts) return std::fprintf(stderr, "%s\n", dds_opts.error().c_str()), 2;
   dds_opts->drop_data_percent = 0;  // injected faults are for the vehicles; the monitor measures them
   dds_opts->state_delay_s = 0.0;
@@ -182,6 +199,15 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
     if (!f) return log->error("{}", f.error()), 2;
     if (f->id < 1 || f->id > o.vehicles) return log->error("fault '{}': no vehicle {}", t, f->id), 2;
     faults.push_back(*f);
+  }
+  std::vector<std::pair<int, std::string>> vehicle_args;
+  for (const auto& t : o.vehicle_args) {
+    const auto eq = t.find('=');
+    auto id = parse::vehicle_id(eq == std::string::npos ? t : t.substr(0, eq), "N");
+    if (eq == std::string::npos || !id || eq + 1 == t.size())
+      return log->error("--vehicle-arg '{}': expected N=FLAG{}", t, id ? "" : " (" + id.error() + ")"), 2;
+    if (*id < 1 || *id > o.vehicles) return log->error("--vehicle-arg '{}': no vehicle {}", t, *id), 2;
+    vehicle_args.emplace_back(*id, t.substr(eq + 1));
   }
   if (!o.keystore_dir.empty() && !o.secure) return log->error("--keystore goes with --secure"), 2;
   if (o.secure && (o.attach || !o.common.security_enclave.empty())) {
@@ -248,7 +274,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       if (f.action == "drop-pose") sim.args.insert(sim.args.end(), {"--drop-pose", fmt::format("{}@{}", f.id, f.t_s)});
     }
     if (!sup.start(sim)) return 1;
-    if (keystore) stop.wait_for(kSecureStartStagger);
+    stop.wait_for(std::chrono::duration<double>(o.start_stagger_s));
   }
   for (int id = 1; id <= o.vehicles && !stop.stopped() && !o.attach; ++id) {
     ChildSpec c = child(vehicle_name(id), id == 1 ? "flock-leader" : "flock-agent");
@@ -257,14 +283,22 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       if (!o.controller.empty()) c.args.insert(c.args.end(), {"--controller", o.controller});
       c.args.insert(c.args.end(), o.agent_args.begin(), o.agent_args.end());
     }
+    for (const auto& [vehicle, flag] : vehicle_args)
+      if (vehicle == id) c.args.push_back(flag);
     if (!sup.start(c)) return sup.stop_all(), 1;
-    if (keystore) stop.wait_for(kSecureStartStagger);
+    stop.wait_for(std::chrono::duration<double>(o.start_stagger_s));
   }
 
   // Wait for every vehicle, then START. A process that dies meanwhile fails the run at once.
   const double wait0 = app::mono_now_s();
   bool start_timed_out = false;
-  while (!stop.stopped() && (*monitor)->vehicles_alive(app::mono_now_s()) < o.vehicles) {
+  // Assembled: the monitor hears every vehicle and, when the vehicles are ours, each of them hears
+  // every other one (a secure pair that has not authenticated yet does not).
+  auto assembled = [&] {
+    return (*monitor)->vehicles_alive(app::mono_now_s()) >= o.vehicles &&
+           (o.attach || not_seeing_all(status_dir, o.vehicles).empty());
+  };
+  while (!stop.stopped() && !assembled()) {
     if (sup.reap() > 0) {
       for (const auto& [name, rec] : sup.children()) {
         if (!rec.running && !rec.expected_exit) {
@@ -276,13 +310,37 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       return 1;
     }
     if (app::mono_now_s() - wait0 > o.start_timeout_s) {
-      const int alive = (*monitor)->vehicles_alive(app::mono_now_s());
-      if (alive == 0 && !o.attach) {
-        log->error("no vehicle came up in {:.0f} s (see {}/logs): not starting", o.start_timeout_s, o.out_dir);
+      const double now_s = app::mono_now_s();
+      std::vector<std::string> missing;
+      for (int id = 1; id <= o.vehicles; ++id) {
+        const std::string why = (*monitor)->why_missing(static_cast<std::uint32_t>(id), participant_name(id), now_s);
+        if (!why.empty()) missing.push_back(fmt::format("vehicle {} ({}): {}", id, vehicle_name(id), why));
+      }
+      const int n_missing = static_cast<int>(missing.size());
+      if (n_missing == 0 && !o.attach) {
+        // Every vehicle is heard by the monitor, but some do not hear each other.
+        const auto partial = not_seeing_all(status_dir, o.vehicles);
+        if (partial.empty()) break;  // assembled just now
+        for (const auto& [id, unseen] : partial)
+          log->error("vehicle {} ({}) does not hear vehicle(s) {} (a secure pair not authenticated, or a lost link; "
+                     "its status file lists its DDS peers)", id, vehicle_name(id), fmt::join(unseen, ", "));
+        log->error("the swarm did not assemble in {:.0f} s: not starting; see {}/logs", o.start_timeout_s, o.out_dir);
+        (*monitor)->leave_domain();
         sup.stop_all();
         return 1;
       }
-      log->warn("only {} of {} vehicles after {:.0f} s: starting anyway", alive, o.vehicles, o.start_timeout_s);
+      if (n_missing == 0) break;
+      if (n_missing > o.allow_missing || n_missing == o.vehicles) {
+        for (const auto& m : missing) log->error("missing {}", m);
+        log->error("{} of {} vehicles missing after {:.0f} s (--allow-missing {}): not starting; see {}/logs",
+                   n_missing, o.vehicles, o.start_timeout_s, o.allow_missing, o.out_dir);
+        (*monitor)->leave_domain();
+        sup.stop_all();
+        return 1;
+      }
+      for (const auto& m : missing) log->warn("starting without {}", m);
+      log->warn("starting with {} of {} vehicles (--allow-missing {})", o.vehicles - n_missing, o.vehicles,
+                o.allow_missing);
       start_timed_out = true;
       break;
     }

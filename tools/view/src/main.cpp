@@ -38,7 +38,7 @@ int run(int argc, char** argv) {
   app::StopSignal stop;
   app::install_stop_handlers(stop);
 
-  auto participant = dds::apply_common_options(common, "flock-view");
+  auto participant = dds::apply_common_options(common, "flock-view", flock::dds::RecoveryRank::kTool);
   if (!participant) return std::fprintf(stderr, "%s\n", participant.error().c_str()), to_int(ExitCode::kBadInput);
   auto log = app::make_logger("view");
   auto preset = dds::load_preset(common);

@@ -145,6 +145,7 @@ class VehicleNode {
   const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
 
   mutable std::mutex mutex_;
+  std::size_t unseen_airframes_max_ = 0;  ///< the most airframes without a state at a status write
   // own pose
   std::optional<msg::MocapPose> pose_;
   double pose_rx_s_ = 0.0;

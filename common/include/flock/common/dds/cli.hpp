@@ -35,6 +35,9 @@ struct CommonOptions {
   double state_delay_s = 0.0;  ///< fault injection (tests): see ParticipantOptions
   std::string security_enclave;  ///< --security DIR/enclaves/NAME or $FLOCK_SECURITY_ENCLAVE; empty: no security
   bool require_security = false;  ///< --require-security: refuse to start without an enclave
+  double handshake_stall_s = 10.0;  ///< see ParticipantOptions
+  std::string stall_handshake_with;  ///< fault injection (tests): see ParticipantOptions
+  bool stall_handshake_once = false;  ///< fault injection (tests): see ParticipantOptions
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
@@ -42,9 +45,10 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 /// The preset, its --scenario and the --set overrides, as every process of the swarm resolves them.
 std::expected<config::Preset, config::ConfigError> load_preset(const CommonOptions& options);
 
-/// Applies the log level; returns the participant options for `node_name`. Without an enclave
-/// while --require-security is set, the error says so (the caller exits 2).
+/// Applies the log level; returns the participant options for `node_name` (its participant
+/// name), of recovery rank `rank` (peer_health.hpp). Without an enclave while --require-security is
+/// set, the error says so (the caller exits 2).
 std::expected<ParticipantOptions, std::string> apply_common_options(const CommonOptions& options,
-                                                                    const std::string& node_name);
+                                                                    const std::string& node_name, RecoveryRank rank);
 
 }  // namespace flock::dds

@@ -12,9 +12,15 @@
 // With a security enclave (security.hpp, docs/security.md) the participant is authenticated,
 // access-controlled and encrypted, and its readers of `state` and `velocity_command` drop a sample
 // for vehicle N unless its writer publishes in vehicle N's partition (ReaderCallbacks::on_rejected).
+// Every participant tracks the remote participants it discovers (peer_health.hpp); a secure one
+// whose handshake with a peer stalls re-creates its DomainParticipant and every entity in it, in
+// place: Writer, Reader and the partitioned publishers and subscribers stay valid across it, and a
+// write during it is refused (docs/security.md, "Handshakes that stall").
 
+#include "flock/common/app/status_file.hpp"
 #include "flock/common/dds/error.hpp"
 #include "flock/common/dds/names.hpp"
+#include "flock/common/dds/peer_health.hpp"
 #include "flock/common/dds/security.hpp"
 #include "flock/common/dds/topics.hpp"
 #include "flock/common/dds/validation.hpp"
@@ -22,6 +28,10 @@
 #include <fastdds/dds/core/status/DeadlineMissedStatus.hpp>
 #include <fastdds/dds/core/status/IncompatibleQosStatus.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -35,6 +45,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -44,6 +55,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -71,6 +83,16 @@ struct ParticipantOptions {
   /// The vehicle this process's writers publish for (agents, the leader); 0: none. With security
   /// it must be the enclave's vehicle, and the writers also publish in its partition "@v<N>".
   std::uint32_t vehicle_id = 0;
+  /// Who re-creates first when a secure handshake stalls (peer_health.hpp).
+  RecoveryRank recovery_rank = RecoveryRank::kVehicle;
+  /// A peer not authorised this long after its discovery is reported, and healed (peer_health.hpp).
+  double handshake_stall_s = 10.0;
+  /// Fault injection for tests: the sending UDP transport drops every DDS-Security handshake
+  /// message to the participant of this name, so that the pair never authenticates; with
+  /// stall_handshake_once only the first participant does (a re-created one heals it). Needs a
+  /// UDP-only profile.
+  std::string stall_handshake_with;
+  bool stall_handshake_once = false;
 
   Naming naming() const { return Naming{ros2_names, swarm}; }
 };
@@ -89,47 +111,90 @@ struct ReaderCallbacks {
   std::function<void(std::uint32_t id, const Rejection&)> on_rejected;
 };
 
+namespace detail {
+/// Where a Writer finds its DataWriter: the participant re-creates it in place on recovery. The
+/// guard is the participant's, held exclusively while it re-creates its entities.
+struct WriterSlot {
+  std::shared_mutex* guard = nullptr;
+  fdds::DataWriter* writer = nullptr;  ///< under guard
+  fdds::InstanceHandle_t handle;       ///< the latest writer's, under handle_mutex
+  mutable std::mutex handle_mutex;
+  std::atomic<std::uint64_t> refused{0};  ///< writes refused while the participant was re-created
+};
+struct ReaderSlot {
+  fdds::DataReader* reader = nullptr;  ///< under the participant's guard
+};
+}  // namespace detail
+
 template <class Msg>
 class Writer {
  public:
   Writer() = default;
-  explicit Writer(fdds::DataWriter* w) : writer_(w) {}
-  bool write(Msg& sample) { return writer_ != nullptr && writer_->write(&sample); }
-  fdds::InstanceHandle_t handle() const { return writer_->get_instance_handle(); }
-  fdds::DataWriter* raw() const { return writer_; }
-  explicit operator bool() const { return writer_ != nullptr; }
+  explicit Writer(detail::WriterSlot* slot) : slot_(slot) {}
+  /// False if the write failed, or while the participant is re-created (never blocks on that).
+  bool write(Msg& sample) {
+    if (slot_ == nullptr) return false;
+    std::shared_lock lock(*slot_->guard, std::try_to_lock);
+    if (!lock.owns_lock() || slot_->writer == nullptr) {
+      ++slot_->refused;
+      return false;
+    }
+    return slot_->writer->write(&sample);
+  }
+  /// The current DataWriter's handle (a recovery gives the writer a new one).
+  fdds::InstanceHandle_t handle() const {
+    std::lock_guard lock(slot_->handle_mutex);
+    return slot_->handle;
+  }
+  /// The current DataWriter's matches (all zero while the participant is re-created).
+  fdds::PublicationMatchedStatus matched_status() const {
+    fdds::PublicationMatchedStatus st;
+    std::shared_lock lock(*slot_->guard);
+    if (slot_->writer != nullptr) slot_->writer->get_publication_matched_status(st);
+    return st;
+  }
+  int matched_readers() const { return matched_status().current_count; }
+  /// Waits up to timeout_s until every matched reliable reader acknowledged every sample.
+  bool wait_for_acknowledgments(double timeout_s) const {
+    std::shared_lock lock(*slot_->guard);
+    return slot_->writer != nullptr &&
+           slot_->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout_s)) ==
+               ReturnCode_t::RETCODE_OK;
+  }
+  explicit operator bool() const { return slot_ != nullptr; }
 
  private:
-  fdds::DataWriter* writer_ = nullptr;
+  detail::WriterSlot* slot_ = nullptr;
 };
 
 template <class Msg>
 class Reader {
  public:
   Reader() = default;
-  explicit Reader(fdds::DataReader* r) : reader_(r) {}
-  fdds::DataReader* raw() const { return reader_; }
-  explicit operator bool() const { return reader_ != nullptr; }
+  explicit Reader(detail::ReaderSlot* slot) : slot_(slot) {}
+  explicit operator bool() const { return slot_ != nullptr; }
 
  private:
-  fdds::DataReader* reader_ = nullptr;
+  detail::ReaderSlot* slot_ = nullptr;
 };
 
 /// A publisher of its own (Participant::make_publisher). Its writers publish in the participant's
 /// partitions (the swarm's; with security also the vehicle's "@v<N>") plus `extra` ones, which
 /// set_partitions changes at run time: PARTITION is a changeable QoS, and discovery tells every
 /// remote reader, which matches or unmatches the writers as the new partitions say. Not with ROS 2
-/// names (no partitions). Owned by the participant; set_partitions is not thread-safe.
+/// names (no partitions). Owned by the participant; set_partitions is not thread-safe, and it is not
+/// for a listener callback (it waits while the participant is re-created).
 class PartitionedPublisher {
  public:
   std::expected<void, DdsError> set_partitions(const std::vector<std::string>& extra);
   const std::vector<std::string>& extra_partitions() const { return extra_; }
-  fdds::Publisher* raw() const { return publisher_; }
 
  private:
   friend class Participant;
-  PartitionedPublisher(fdds::Publisher* p, std::vector<std::string> base) : publisher_(p), base_(std::move(base)) {}
-  fdds::Publisher* publisher_;
+  PartitionedPublisher(fdds::Publisher* p, std::vector<std::string> base, std::shared_mutex* guard)
+      : publisher_(p), base_(std::move(base)), guard_(guard) {}
+  fdds::Publisher* publisher_;  ///< under guard_
+  std::shared_mutex* guard_;
   std::vector<std::string> base_;
   std::vector<std::string> extra_;
 };
@@ -140,12 +205,12 @@ class PartitionedSubscriber {
  public:
   std::expected<void, DdsError> set_partitions(const std::vector<std::string>& partitions);
   const std::vector<std::string>& partitions() const { return partitions_; }
-  fdds::Subscriber* raw() const { return subscriber_; }
 
  private:
   friend class Participant;
-  explicit PartitionedSubscriber(fdds::Subscriber* s) : subscriber_(s) {}
-  fdds::Subscriber* subscriber_;
+  PartitionedSubscriber(fdds::Subscriber* s, std::shared_mutex* guard) : subscriber_(s), guard_(guard) {}
+  fdds::Subscriber* subscriber_;  ///< under guard_
+  std::shared_mutex* guard_;
   std::vector<std::string> partitions_;
 };
 
@@ -282,11 +347,10 @@ class Participant {
   template <class Msg>
   std::expected<Writer<Msg>, DdsError> make_writer(const EndpointOptions& options = {},
                                                    PartitionedPublisher* on = nullptr) {
-    auto topic = topic_for<Msg>();
-    if (!topic) return std::unexpected(topic.error());
-    auto w = create_writer(*topic, TopicTraits<Msg>::kName, options, on != nullptr ? on->raw() : publisher_);
-    if (!w) return std::unexpected(w.error());
-    return Writer<Msg>(*w);
+    auto slot = add_writer(TopicTraits<Msg>::kName, [] { return new typename TopicTraits<Msg>::PubSubType(); },
+                           options, on);
+    if (!slot) return std::unexpected(slot.error());
+    return Writer<Msg>(*slot);
   }
 
   /// A reader on the participant's subscriber (the swarm's partition), or on `on` (make_subscriber).
@@ -294,17 +358,13 @@ class Participant {
   std::expected<Reader<Msg>, DdsError> make_reader(ReaderCallbacks<Msg> callbacks,
                                                    const EndpointOptions& options = {},
                                                    PartitionedSubscriber* on = nullptr) {
-    auto topic = topic_for<Msg>();
-    if (!topic) return std::unexpected(topic.error());
     const double delay_s = std::string(TopicTraits<Msg>::kName) == "state" ? options_.state_delay_s : 0.0;
     auto listener = std::make_unique<detail::CallbackListener<Msg>>(std::move(callbacks), incompatible_qos_, delay_s,
                                                                     owner_check(TopicTraits<Msg>::kName));
-    auto r = create_reader(*topic, TopicTraits<Msg>::kName, options, listener.get(),
-                           on != nullptr ? on->raw() : subscriber_);
-    if (!r) return std::unexpected(r.error());
-    std::lock_guard lock(mutex_);
-    listeners_.push_back(std::move(listener));
-    return Reader<Msg>(*r);
+    auto slot = add_reader(TopicTraits<Msg>::kName, [] { return new typename TopicTraits<Msg>::PubSubType(); },
+                           options, std::move(listener), on);
+    if (!slot) return std::unexpected(slot.error());
+    return Reader<Msg>(*slot);
   }
 
   /// A publisher of its own, in the participant's partitions plus `extra` (PartitionedPublisher);
@@ -314,7 +374,6 @@ class Participant {
   /// A subscriber of its own, reading exactly `partitions` (PartitionedSubscriber).
   std::expected<PartitionedSubscriber*, DdsError> make_subscriber(const std::vector<std::string>& partitions);
 
-  fdds::DomainParticipant* raw() const { return participant_; }
   /// Remote endpoints refused so far for an incompatible QoS (each is also logged as an error).
   int incompatible_qos_count() const { return incompatible_qos_.load(); }
   const ParticipantOptions& options() const { return options_; }
@@ -326,48 +385,104 @@ class Participant {
   /// swarm's partition, where that writer publishes too.)
   std::optional<bool> writer_in_pose_partitions(const fdds::InstanceHandle_t& writer) const;
 
+  /// The remote participants discovered, with their authentication state.
+  std::vector<PeerView> peers() const;
+  /// Times this participant was re-created to heal a stalled handshake.
+  int recoveries() const;
+  /// Writes refused so far because they came while the participant was re-created.
+  std::uint64_t writes_refused() const;
+  /// Re-creates the DomainParticipant and every entity in it now (what a stalled handshake
+  /// triggers; public for tests). Not from a listener callback.
+  std::expected<void, DdsError> recreate(const std::string& reason);
+
  private:
-  explicit Participant(ParticipantOptions options) : options_(std::move(options)) {}
+  explicit Participant(ParticipantOptions options);
 
   class DiscoveryListener;
+  struct TopicRecord {
+    std::function<fdds::TopicDataType*()> make_type;
+    fdds::Topic* topic = nullptr;
+  };
+  struct WriterRecord {
+    std::string topic;
+    fdds::DataWriterQos qos;
+    PartitionedPublisher* on = nullptr;  ///< nullptr: the participant's publisher
+    std::unique_ptr<fdds::DataWriterListener> listener;
+    std::unique_ptr<detail::WriterSlot> slot;
+  };
+  struct ReaderRecord {
+    std::string topic;
+    fdds::DataReaderQos qos;
+    std::optional<std::string> content_filter;
+    PartitionedSubscriber* on = nullptr;  ///< nullptr: the participant's subscriber
+    std::unique_ptr<fdds::DataReaderListener> listener;
+    std::unique_ptr<detail::ReaderSlot> slot;
+  };
+
   /// With security, for the topics whose samples carry a vehicle id (state, velocity_command):
   /// the writer of a sample must own its id. Otherwise empty (no check).
   detail::OwnerCheck owner_check(const std::string& topic);
-
-  template <class Msg>
-  std::expected<fdds::Topic*, DdsError> topic_for() {
-    return find_or_create_topic(TopicTraits<Msg>::kName,
-                                [] { return new typename TopicTraits<Msg>::PubSubType(); });
-  }
-  std::expected<fdds::Topic*, DdsError> find_or_create_topic(
-      const std::string& name, const std::function<fdds::TopicDataType*()>& make_type);
-  std::expected<fdds::DataWriter*, DdsError> create_writer(fdds::Topic* topic,
-                                                           const std::string& topic_name,
-                                                           const EndpointOptions& options,
-                                                           fdds::Publisher* publisher);
-  std::expected<fdds::DataReader*, DdsError> create_reader(fdds::Topic* topic,
-                                                           const std::string& topic_name,
-                                                           const EndpointOptions& options,
-                                                           fdds::DataReaderListener* listener,
-                                                           fdds::Subscriber* subscriber);
+  std::expected<detail::WriterSlot*, DdsError> add_writer(const std::string& topic,
+                                                          std::function<fdds::TopicDataType*()> make_type,
+                                                          const EndpointOptions& options, PartitionedPublisher* on);
+  std::expected<detail::ReaderSlot*, DdsError> add_reader(const std::string& topic,
+                                                          std::function<fdds::TopicDataType*()> make_type,
+                                                          const EndpointOptions& options,
+                                                          std::unique_ptr<fdds::DataReaderListener> listener,
+                                                          PartitionedSubscriber* on);
+  // Under guard_ held exclusively, or before the participant is shared (create): the entities.
+  std::expected<void, DdsError> create_domain_participant();
+  std::expected<void, DdsError> create_pub_sub();
+  std::expected<fdds::Topic*, DdsError> topic_locked(const std::string& name);
+  std::expected<void, DdsError> instantiate(WriterRecord& w);
+  std::expected<void, DdsError> instantiate(ReaderRecord& r);
+  void delete_domain_participant();
   /// The partitions of every publisher: the swarm's, with security also the vehicle's.
   std::vector<std::string> base_publisher_partitions() const;
+  /// The health thread: peer_health's tick once a second, and the recovery it asks for.
+  void watch_peers();
 
   ParticipantOptions options_;
+  fdds::DomainParticipantQos qos_;
+  /// Held exclusively while the entities are re-created; shared by writes and partition moves.
+  mutable std::shared_mutex guard_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;
-  std::map<std::string, fdds::Topic*> topics_;
+  mutable std::mutex records_mutex_;  ///< the records' containers (entities made from several threads)
+  std::map<std::string, TopicRecord> topics_;
   int filter_count_ = 0;
   std::atomic<int> incompatible_qos_{0};
-  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
-  std::vector<std::unique_ptr<fdds::DataWriterListener>> writer_listeners_;
+  std::vector<WriterRecord> writers_;
+  std::vector<ReaderRecord> readers_;
   std::vector<std::unique_ptr<PartitionedPublisher>> own_publishers_;
   std::vector<std::unique_ptr<PartitionedSubscriber>> own_subscribers_;
   WriterOwnership ownership_;
-  std::unique_ptr<fdds::DomainParticipantListener> discovery_listener_;
+  std::unique_ptr<DiscoveryListener> discovery_listener_;
+  mutable std::mutex own_prefix_mutex_;
+  GuidPrefix own_prefix_{};
+  mutable std::mutex health_mutex_;  ///< health_, health_stop_
+  PeerHealth health_;
+  std::thread health_thread_;
+  struct StallHook;  ///< the handshake fault injection's state, shared with the transport's filter
+  std::shared_ptr<StallHook> stall_;
+  std::condition_variable health_wake_;
+  bool health_stop_ = false;
 };
+
+/// Whether two writers (publication handles: their GUIDs) are of one process: the first 8 bytes of
+/// the GUID prefix (vendor, host, pid, random; peer_health.hpp). A process that re-created its
+/// participant writes the same vehicle's samples through a new writer of the same process.
+inline bool same_process(const fdds::InstanceHandle_t& a, const fdds::InstanceHandle_t& b) {
+  for (int i = 0; i < 8; ++i)
+    if (a.value[i] != b.value[i]) return false;
+  return true;
+}
+
+/// Writes what `participant` knows of its peers into a node's status file: "dds_peers" (each
+/// remote participant: guid, name, subject, state authorised / pending / refused / discovered,
+/// for_s in that state), the counts per state, "dds_recoveries" and "dds_writes_refused".
+void report_peers(const Participant& participant, app::StatusFile& status);
 
 /// Closes `participant` while the owner's pointer to it is still set, then deletes it: what every
 /// node's destructor does (Participant::close says why).

@@ -46,6 +46,12 @@ class Monitor {
   bool send_mission(failsafe::Mission mission, std::uint32_t target_id = 0);
   /// Vehicles whose state arrived within the last second.
   int vehicles_alive(double now_s) const;
+  /// Why vehicle `id`, whose participant announces `participant_name`, is not alive here: not
+  /// discovered; discovered but not authenticated with the monitor (pending N s, or refused); no
+  /// pose of it heard; or its state not heard. Empty when it is alive.
+  std::string why_missing(std::uint32_t id, const std::string& participant_name, double now_s) const;
+  /// The monitor's participant (its peers, its recoveries).
+  const dds::Participant& participant() const { return *participant_; }
   /// Records one frame at scenario time t_s: vehicles whose state is at most two deadlines (6·Δt)
   /// old, and every other vehicle whose pose is that fresh and airborne (mode LOST).
   void sample(double t_s, double now_s);

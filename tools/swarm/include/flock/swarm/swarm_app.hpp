@@ -35,10 +35,17 @@ struct SwarmOptions {
   bool plot = true;
   std::string controller;
   double pose_rate_hz = 0.0;
-  double start_timeout_s = 30.0;
+  /// Wait this long for every vehicle before START: long enough for a stalled secure handshake to
+  /// be healed by either side (Participant: 2.5 × the stall time, then discovery again).
+  double start_timeout_s = 60.0;
+  /// Start anyway with at most this many vehicles missing (named in the log); 0: every vehicle.
+  int allow_missing = 0;
+  /// Seconds between two processes' starts (0: all at once, as drones booting on a LAN).
+  double start_stagger_s = 0.0;
   std::string bin_dir;  ///< empty: next to flock-swarm
   std::vector<std::string> faults;
   std::vector<std::string> agent_args;  ///< extra flags for every agent
+  std::vector<std::string> vehicle_args;  ///< "N=FLAG": an extra flag for vehicle N alone
   bool force = false;   ///< --out may hold an earlier run: delete its files first
   bool attach = false;  ///< monitor only: the processes run elsewhere (other hosts, by hand)
   /// DDS-Security for a local run: a throwaway keystore (scripts/keystore.sh) in a temporary
