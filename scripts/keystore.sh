@@ -1,22 +1,28 @@
 #!/usr/bin/env bash
 # DDS-Security keystore of a flock swarm (docs/security.md), laid out as ROS 2's SROS2 keystore:
 #   DIR/public/{identity_ca,permissions_ca}.cert.pem       the two CAs' certificates
+#   DIR/public/identity_crl.pem                            the identity CA's revocation list (CRL)
 #   DIR/private/{identity_ca,permissions_ca}.key.pem       the two CAs' keys (0600; keep them off the drones)
+#   DIR/private/identity_ca.{index.txt,crlnumber}          the identity CA's database (openssl ca): what is revoked
 #   DIR/enclaves/governance.{xml,p7s}                      the swarm's governance, signed by the permissions CA
 #   DIR/enclaves/NAME/{cert.pem,key.pem,governance.p7s,permissions.p7s,permissions.xml,
-#                      identity_ca.cert.pem,permissions_ca.cert.pem}   one process's identity and permissions
+#                      identity_ca.cert.pem,permissions_ca.cert.pem,identity_crl.pem}   one process's identity and permissions
 # Usage:
-#   keystore.sh create DIR [--days N]                      the CAs and the signed governance
+#   keystore.sh create DIR [--days N]                      the CAs, an empty CRL and the signed governance
 #   keystore.sh enclave DIR NAME ROLE [--id N] [--days N]  one process: ROLE is agent (needs --id N, 2..254),
 #                                                          leader (--id, default 1), sim, mocap-bridge,
-#                                                          tello-bridge or operator (flock-ctl, flock-swarm's monitor)
+#                                                          tello-bridge or operator (flock-ctl, flock-swarm's monitor);
+#                                                          again after a revoke: a new key and certificate for NAME
+#   keystore.sh revoke DIR NAME                            puts NAME's certificate on the CRL and copies the CRL
+#                                                          into every enclave (copy it to every host, restart there)
 # Then start the process with --security DIR/enclaves/NAME. openssl only. Exit 2 on bad arguments.
 set -euo pipefail
 umask 077
 
+header() { awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; }
 usage() {  # usage [CODE]: the header above, on stderr unless CODE is 0
-  if [ "${1:-2}" -eq 0 ]; then sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0; fi
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//' >&2
+  if [ "${1:-2}" -eq 0 ]; then header; exit 0; fi
+  header >&2
   exit 2
 }
 die() { echo "keystore.sh: $1" >&2; exit "${2:-1}"; }
@@ -68,6 +74,81 @@ sign() {  # sign IN.xml OUT.p7s: S/MIME, signed by the permissions CA
   chmod 644 "$2"
 }
 
+require_keystore() {  # require_keystore: DIR holds a keystore with its identity CA's key
+  [ -f "$DIR/public/identity_ca.cert.pem" ] && [ -f "$DIR/private/identity_ca.key.pem" ] ||
+    bad "'$DIR' is not a keystore (no public/identity_ca.cert.pem or private/identity_ca.key.pem): run 'keystore.sh create $DIR' first"
+}
+
+check_name() {  # check_name NAME: an enclave name
+  [[ "$1" =~ ^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$ ]] || bad "enclave name '$1': letters, digits, '_', '.', '-' only"
+}
+
+# The identity CA's revocation list. Its database (what `openssl ca -revoke` marks) is
+# private/identity_ca.index.txt; the CRL it signs is public/identity_crl.pem, with a copy in every
+# enclave: Fast DDS reads dds.sec.auth.builtin.PKI-DH.identity_crl when a participant starts and
+# refuses the certificates on it, its own included. The CRL is valid until the identity CA expires
+# (so it never has to be re-issued to stay valid) and from a day before it is made (clock skew
+# between hosts, as the permissions' not_before).
+ca_config() {  # ca_config FILE: an `openssl ca` configuration for the identity CA's database
+  {
+    echo "[ca]"
+    echo "default_ca = identity_ca"
+    echo "[identity_ca]"
+    echo "database = $DIR/private/identity_ca.index.txt"
+    echo "crlnumber = $DIR/private/identity_ca.crlnumber"
+    echo "certificate = $DIR/public/identity_ca.cert.pem"
+    echo "private_key = $DIR/private/identity_ca.key.pem"
+    echo "default_md = sha256"
+    echo "unique_subject = no"
+  } > "$1"
+}
+
+ca() {  # ca ARGS...: openssl ca on the identity CA's database; its output goes to stderr only on failure
+  local cnf out
+  cnf="$(mktemp "$DIR/private/ca.XXXXXX.cnf")"
+  ca_config "$cnf"
+  if ! out="$(openssl ca -config "$cnf" -batch "$@" 2>&1)"; then
+    rm -f "$cnf"
+    echo "$out" >&2
+    die "openssl ca $1 failed (above)"
+  fi
+  rm -f "$cnf"
+}
+
+utc_stamp() {  # utc_stamp DATE: DATE (date -d syntax) as YYYYMMDDHHMMSSZ, the form openssl ca takes
+  date -u -d "$1" +%Y%m%d%H%M%SZ
+}
+
+publish_crl() {  # publish_crl: signs the CRL and copies it into public/ and into every enclave
+  local ca_end tmp e
+  ca_end="$(openssl x509 -in "$DIR/public/identity_ca.cert.pem" -noout -enddate | sed 's/^notAfter=//')"
+  tmp="$(mktemp "$DIR/public/identity_crl.XXXXXX")"
+  ca -gencrl -crl_lastupdate "$(utc_stamp "-1 day")" -crl_nextupdate "$(utc_stamp "$ca_end")" -out "$tmp"
+  chmod 644 "$tmp"
+  mv -f "$tmp" "$DIR/public/identity_crl.pem"
+  for e in "$DIR"/enclaves/*/; do
+    [ -f "$e/cert.pem" ] || continue
+    cp "$DIR/public/identity_crl.pem" "$e/identity_crl.pem.new"
+    mv -f "$e/identity_crl.pem.new" "$e/identity_crl.pem"
+  done
+}
+
+ensure_crl() {  # ensure_crl: the CA database and an (empty) CRL, also in a keystore made before revocation existed
+  [ -f "$DIR/private/identity_ca.index.txt" ] || : > "$DIR/private/identity_ca.index.txt"
+  [ -f "$DIR/private/identity_ca.crlnumber" ] || echo 01 > "$DIR/private/identity_ca.crlnumber"
+  [ -f "$DIR/public/identity_crl.pem" ] || publish_crl
+}
+
+serial_of() {  # serial_of CERT: its serial number as the CA database writes it (upper-case hex)
+  openssl x509 -in "$1" -noout -serial | sed 's/^serial=//'
+}
+
+revoked_on() {  # revoked_on SERIAL: when the CA database revoked SERIAL (YYYY-MM-DD HH:MM:SS UTC), or nothing
+  awk -F '\t' -v serial="$1" '$1 == "R" && $4 == serial {
+    t = $3; printf "20%s-%s-%s %s:%s:%s UTC\n", substr(t, 1, 2), substr(t, 3, 2), substr(t, 5, 2), substr(t, 7, 2),
+                   substr(t, 9, 2), substr(t, 11, 2); exit }' "$DIR/private/identity_ca.index.txt"
+}
+
 cmd_create() {
   [ $# -ge 1 ] || usage
   DIR="$1"; shift
@@ -81,7 +162,8 @@ cmd_create() {
   cp "$(governance_template)" "$DIR/enclaves/governance.xml"
   chmod 644 "$DIR/enclaves/governance.xml"
   sign "$DIR/enclaves/governance.xml" "$DIR/enclaves/governance.p7s"
-  echo "keystore.sh: keystore in $DIR (identity CA, permissions CA, signed governance)"
+  ensure_crl
+  echo "keystore.sh: keystore in $DIR (identity CA, permissions CA, empty CRL, signed governance)"
 }
 
 # The role table (docs/security.md): what each role may publish and subscribe to. Agents and the
@@ -118,9 +200,8 @@ cmd_enclave() {
   DIR="$1" NAME="$2" ROLE="$3"
   shift 3
   days_option "$@"
-  [ -f "$DIR/public/identity_ca.cert.pem" ] && [ -f "$DIR/private/identity_ca.key.pem" ] ||
-    bad "'$DIR' is not a keystore (no public/identity_ca.cert.pem or private/identity_ca.key.pem): run 'keystore.sh create $DIR' first"
-  [[ "$NAME" =~ ^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$ ]] || bad "enclave name '$NAME': letters, digits, '_', '.', '-' only"
+  require_keystore
+  check_name "$NAME"
   role_topics "$ROLE"
   case "$ROLE" in
     agent) [ -n "$ID" ] || bad "role agent needs --id N (its vehicle id)" ;;
@@ -130,8 +211,15 @@ cmd_enclave() {
   if [ -n "$ID" ]; then
     [[ "$ID" =~ ^[1-9][0-9]{0,2}$ ]] && [ "$ID" -le 254 ] || bad "--id '$ID' must be a vehicle id in 1..254"
   fi
-  local E="$DIR/enclaves/$NAME"
-  [ ! -e "$E/cert.pem" ] || bad "enclave '$E' exists already"
+  local E="$DIR/enclaves/$NAME" rekey=""
+  ensure_crl
+  if [ -e "$E/cert.pem" ]; then
+    # Re-keying: only a revoked enclave is replaced, with a new key and a new certificate (a new
+    # serial; the old one stays on the CRL).
+    [ -n "$(revoked_on "$(serial_of "$E/cert.pem")")" ] ||
+      bad "enclave '$E' exists already and its certificate is not revoked (to replace it: keystore.sh revoke $DIR $NAME, then this again)"
+    rekey=" (re-keyed: new key and certificate; the revoked one stays on the CRL)"
+  fi
   mkdir -p "$E"
   chmod 755 "$E"
   local subject="/CN=$NAME/OU=$ROLE${ID:+ $ID}/O=flock"
@@ -142,8 +230,9 @@ cmd_enclave() {
     -out "$E/cert.pem" 2> /dev/null
   rm -f "$E/cert.csr"
   chmod 644 "$E/cert.pem"
-  cp "$DIR/public/identity_ca.cert.pem" "$DIR/public/permissions_ca.cert.pem" "$DIR/enclaves/governance.p7s" "$E/"
-  chmod 644 "$E/identity_ca.cert.pem" "$E/permissions_ca.cert.pem" "$E/governance.p7s"
+  cp "$DIR/public/identity_ca.cert.pem" "$DIR/public/permissions_ca.cert.pem" "$DIR/enclaves/governance.p7s" \
+    "$DIR/public/identity_crl.pem" "$E/"
+  chmod 644 "$E/identity_ca.cert.pem" "$E/permissions_ca.cert.pem" "$E/governance.p7s" "$E/identity_crl.pem"
 
   local rfc2253 not_before not_after swarm="[!@]*"
   rfc2253="$(openssl x509 -in "$E/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject= *//')"
@@ -171,13 +260,38 @@ cmd_enclave() {
   } > "$E/permissions.xml"
   chmod 644 "$E/permissions.xml"
   sign "$E/permissions.xml" "$E/permissions.p7s"
-  echo "keystore.sh: enclave $E (role $ROLE${ID:+, vehicle $ID}); start the process with --security $E"
+  echo "keystore.sh: enclave $E (role $ROLE${ID:+, vehicle $ID})$rekey; start the process with --security $E"
+}
+
+cmd_revoke() {
+  [ $# -eq 2 ] || usage
+  DIR="$1" NAME="$2"
+  require_keystore
+  check_name "$NAME"
+  local E="$DIR/enclaves/$NAME" serial when names
+  if [ ! -f "$E/cert.pem" ]; then
+    names="$(for e in "$DIR"/enclaves/*/cert.pem; do [ -f "$e" ] && basename "$(dirname "$e")"; done | paste -sd ' ')"
+    bad "no enclave '$NAME' in '$DIR' (no $E/cert.pem; its enclaves: ${names:-none})"
+  fi
+  openssl verify -no_check_time -CAfile "$DIR/public/identity_ca.cert.pem" "$E/cert.pem" > /dev/null 2>&1 ||
+    bad "'$E/cert.pem' is not signed by the identity CA of '$DIR': not this keystore's to revoke"
+  ensure_crl
+  serial="$(serial_of "$E/cert.pem")"
+  when="$(revoked_on "$serial")"
+  [ -z "$when" ] ||
+    bad "enclave '$NAME' is revoked already (certificate serial $serial, revoked $when); to re-key it: keystore.sh enclave $DIR $NAME ROLE ..."
+  ca -revoke "$E/cert.pem"
+  publish_crl
+  echo "keystore.sh: revoked enclave $NAME (certificate serial $serial): $DIR/public/identity_crl.pem now lists" \
+    "$(awk -F '\t' '$1 == "R"' "$DIR/private/identity_ca.index.txt" | wc -l) certificate(s) and is copied into every" \
+    "enclave of $DIR/enclaves. Copy it to every host and restart the processes there: a process reads it when it starts."
 }
 
 [ $# -ge 1 ] || usage
 case "$1" in
   create) shift; cmd_create "$@" ;;
   enclave) shift; cmd_enclave "$@" ;;
+  revoke) shift; cmd_revoke "$@" ;;
   -h | --help | help) usage 0 ;;
-  *) bad "unknown command '$1' (create, enclave)" ;;
+  *) bad "unknown command '$1' (create, enclave, revoke)" ;;
 esac

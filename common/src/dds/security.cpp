@@ -1,5 +1,7 @@
 #include "flock/common/dds/security.hpp"
 
+#include <openssl/asn1.h>
+#include <openssl/bn.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
@@ -29,6 +31,7 @@ using Key = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
 using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
 using StoreCtx = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
 using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+using Crl = std::unique_ptr<X509_CRL, Deleter<X509_CRL, X509_CRL_free>>;
 
 std::string openssl_error() {
   const unsigned long e = ERR_get_error();
@@ -57,6 +60,62 @@ std::expected<Cert, DdsError> read_cert(const fs::path& file) {
   Cert cert(PEM_read_bio_X509(bio->get(), nullptr, nullptr, nullptr));
   if (!cert) return fail(file, "not a PEM certificate (" + openssl_error() + ")");
   return cert;
+}
+
+/// Whether the enclave has a CRL: anything at its path, a dangling link included, which then fails
+/// to read instead of quietly turning the revocation check off.
+bool has_crl(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(dir / kEnclaveCrlFile, ec));
+}
+
+std::expected<Crl, DdsError> read_crl(const fs::path& file) {
+  auto bio = open_file(file);
+  if (!bio) return std::unexpected(bio.error());
+  Crl crl(PEM_read_bio_X509_CRL(bio->get(), nullptr, nullptr, nullptr));
+  if (!crl) return fail(file, "not a PEM certificate revocation list (" + openssl_error() + ")");
+  return crl;
+}
+
+/// The verification errors that are the CRL's, not the certificate's.
+bool is_crl_error(int err) {
+  switch (err) {
+    case X509_V_ERR_UNABLE_TO_GET_CRL:
+    case X509_V_ERR_UNABLE_TO_DECRYPT_CRL_SIGNATURE:
+    case X509_V_ERR_CRL_SIGNATURE_FAILURE:
+    case X509_V_ERR_CRL_NOT_YET_VALID:
+    case X509_V_ERR_CRL_HAS_EXPIRED:
+    case X509_V_ERR_ERROR_IN_CRL_LAST_UPDATE_FIELD:
+    case X509_V_ERR_ERROR_IN_CRL_NEXT_UPDATE_FIELD:
+    case X509_V_ERR_UNABLE_TO_GET_CRL_ISSUER:
+    case X509_V_ERR_KEYUSAGE_NO_CRL_SIGN:
+    case X509_V_ERR_UNHANDLED_CRITICAL_CRL_EXTENSION:
+    case X509_V_ERR_DIFFERENT_CRL_SCOPE:
+    case X509_V_ERR_CRL_PATH_VALIDATION_ERROR:
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// "YYYY-MM-DD HH:MM:SS UTC"
+std::string utc_text(const ASN1_TIME* time) {
+  std::tm tm{};
+  if (time == nullptr || ASN1_TIME_to_tm(time, &tm) != 1) return "at an unreadable time";
+  char text[32];
+  return std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", &tm) > 0 ? text : "?";
+}
+
+/// A certificate's serial number in upper-case hex, as keystore.sh and openssl print it.
+std::string serial_text(X509* cert) {
+  using Bn = std::unique_ptr<BIGNUM, Deleter<BIGNUM, BN_free>>;
+  Bn bn(ASN1_INTEGER_to_BN(X509_get0_serialNumber(cert), nullptr));
+  if (!bn) return "?";
+  char* hex = BN_bn2hex(bn.get());
+  if (hex == nullptr) return "?";
+  std::string out(hex);
+  OPENSSL_free(hex);
+  return out;
 }
 
 std::string subject_of(X509* cert) {
@@ -119,14 +178,44 @@ std::expected<EnclaveInfo, DdsError> check_enclave(const std::string& dir_text) 
   if (!identity_ca) return std::unexpected(identity_ca.error());
   auto cert = read_cert(dir / "cert.pem");
   if (!cert) return std::unexpected(cert.error());
+  const fs::path crl_file = dir / kEnclaveCrlFile;
+  Crl crl;
+  if (has_crl(dir)) {
+    auto read = read_crl(crl_file);
+    if (!read) return std::unexpected(read.error());
+    crl = std::move(*read);
+  }
 
+  // With a CRL, verified as Fast DDS 2.9's PKI-DH verifies: the CRL in the store and
+  // X509_V_FLAG_CRL_CHECK (the certificate itself, against its issuer's CRL).
   Store store(X509_STORE_new());
   X509_STORE_add_cert(store.get(), identity_ca->get());
+  if (crl) {
+    X509_STORE_add_crl(store.get(), crl.get());
+    X509_STORE_set_flags(store.get(), X509_V_FLAG_CRL_CHECK);
+  }
   StoreCtx ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert->get(), nullptr);
   if (X509_verify_cert(ctx.get()) != 1) {
     const int err = X509_STORE_CTX_get_error(ctx.get());
     const char* why = X509_verify_cert_error_string(err);
+    if (err == X509_V_ERR_CERT_REVOKED) {
+      X509_REVOKED* entry = nullptr;
+      const std::string when = X509_CRL_get0_by_cert(crl.get(), &entry, cert->get()) == 1 && entry != nullptr
+                                   ? ", revoked " + utc_text(X509_REVOKED_get0_revocationDate(entry))
+                                   : std::string();
+      return fail(dir / "cert.pem",
+                  "certificate revoked: the keystore's revocation list '" + crl_file.string() + "' lists its serial " +
+                      serial_text(cert->get()) + when +
+                      ": this identity is no longer admitted (every process started with that list refuses it); give "
+                      "it a new certificate with scripts/keystore.sh enclave (docs/security.md, \"Revoking and "
+                      "re-keying\")");
+    }
+    if (is_crl_error(err)) {
+      return fail(crl_file, std::string(why) +
+                                " (it must be the revocation list of this enclave's identity CA, valid now: copy "
+                                "public/identity_crl.pem of the keystore)");
+    }
     if (err == X509_V_ERR_CERT_HAS_EXPIRED || err == X509_V_ERR_CERT_NOT_YET_VALID)
       return fail(dir / "cert.pem", std::string(why) + " (make a new one with scripts/keystore.sh enclave)");
     return fail(dir / "cert.pem", std::string("not signed by this keystore's identity CA (identity_ca.cert.pem): ") + why);
@@ -164,6 +253,7 @@ void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos, 
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri("identity_ca.cert.pem"));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri("cert.pem"));
   p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri("key.pem"));
+  if (has_crl(dir)) p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", uri(kEnclaveCrlFile));
   p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri("permissions_ca.cert.pem"));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri("governance.p7s"));

@@ -30,6 +30,20 @@ trap cleanup EXIT
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# expect NAME CODE TEXT CMD...: CMD (up to 30 s) exits CODE and prints TEXT; its output is kept in
+# WORK/NAME.txt. For start-up errors, which must name the bad value.
+expect() {
+  local name="$1" code="$2" text="$3"
+  shift 3
+  set +e
+  timeout 30 "$@" > "$WORK/$name.txt" 2>&1
+  local rc=$?
+  set -e
+  grep -qF -- "$text" "$WORK/$name.txt" || { cat "$WORK/$name.txt"; fail "$name: no message '$text'"; }
+  [ "$rc" -eq "$code" ] || { cat "$WORK/$name.txt"; fail "$name: exit $rc, expected $code"; }
+  echo "ok:   $name: exit $rc, '$text'"
+}
+
 # json FILE KEY: prints a top-level value of a JSON file.
 json() { python3 -c 'import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print("null" if v is None else v)' "$1" "$2"; }
 

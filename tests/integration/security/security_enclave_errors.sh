@@ -2,7 +2,8 @@
 # Start-up errors of the security options, each a clear message naming the problem:
 # --require-security without an enclave (exit 2), a missing enclave file, a certificate of another
 # CA, an expired certificate, a key that is not the certificate's, a governance signed by another
-# permissions CA, an agent started with another vehicle's enclave, --ros2-names with --security,
+# permissions CA, a revocation list of another CA or none at all (a revoked certificate:
+# security_revoke.sh), an agent started with another vehicle's enclave, --ros2-names with --security,
 # and keystore.sh's own bad arguments (exit 2).
 source "$(dirname "$0")/../dds/lib.sh"
 DOM=$((147 + DOMAIN_SHIFT))
@@ -16,18 +17,6 @@ K enclave "$KS" op operator
 K create "$OTHER"
 K enclave "$OTHER" agent-3 agent --id 3
 
-# expect NAME CODE TEXT CMD...: CMD exits CODE and prints TEXT.
-expect() {
-  local name="$1" code="$2" text="$3"
-  shift 3
-  set +e
-  timeout 30 "$@" > "$WORK/$name.txt" 2>&1
-  local rc=$?
-  set -e
-  grep -qF -- "$text" "$WORK/$name.txt" || { cat "$WORK/$name.txt"; fail "$name: no message '$text'"; }
-  [ "$rc" -eq "$code" ] || { cat "$WORK/$name.txt"; fail "$name: exit $rc, expected $code"; }
-  echo "ok:   $name: exit $rc, '$text'"
-}
 bad_copy() {  # bad_copy NAME: a copy of agent-3's enclave to break
   rm -rf "$WORK/$1"
   cp -r "$KS/enclaves/agent-3" "$WORK/$1"
@@ -59,6 +48,12 @@ openssl req -new -key "$E/key.pem" -subj "/CN=agent-3/OU=agent 3/O=flock" -out "
 openssl x509 -req -in "$WORK/expired.csr" -CA "$KS/public/identity_ca.cert.pem" -CAkey "$KS/private/identity_ca.key.pem" \
   -set_serial 7 -days -1 -out "$E/cert.pem" 2> /dev/null
 expect expired 2 "$E/cert.pem': certificate has expired" "$BIN/flock-agent" --id 3 --security "$E" "${D[@]}"
+E=$(bad_copy other-crl); cp "$OTHER/enclaves/agent-3/identity_crl.pem" "$E/"
+expect other-crl 2 "$E/identity_crl.pem': " "$BIN/flock-agent" --id 3 --security "$E" "${D[@]}"
+grep -qi "crl" "$WORK/other-crl.txt" || fail "other-crl: the message does not say what is wrong with the CRL"
+E=$(bad_copy junk-crl); echo junk > "$E/identity_crl.pem"
+expect junk-crl 2 "$E/identity_crl.pem': not a PEM certificate revocation list" \
+  "$BIN/flock-agent" --id 3 --security "$E" "${D[@]}"
 expect wrong-vehicle 2 "this process flies vehicle 4 but the enclave '$KS/enclaves/agent-3' is vehicle 3's" \
   "$BIN/flock-agent" --id 4 --security "$KS/enclaves/agent-3" "${D[@]}"
 expect operator-as-agent 2 "is no vehicle's" "$BIN/flock-agent" --id 3 --security "$KS/enclaves/op" "${D[@]}"
@@ -75,7 +70,7 @@ expect keystore-twice 2 "already holds a keystore" bash "$SRC/scripts/keystore.s
 [ "$(stat -c %a "$KS/enclaves/agent-3/key.pem")" = 600 ] && [ "$(stat -c %a "$KS/private/identity_ca.key.pem")" = 600 ] ||
   fail "private keys are not 0600"
 echo "ok:   private keys are 0600"
-for f in cert.pem key.pem governance.p7s permissions.p7s identity_ca.cert.pem permissions_ca.cert.pem; do
+for f in cert.pem key.pem governance.p7s permissions.p7s identity_ca.cert.pem permissions_ca.cert.pem identity_crl.pem; do
   [ -f "$KS/enclaves/agent-3/$f" ] || fail "the enclave has no $f (SROS2 layout)"
 done
 echo "ok:   the enclave has the SROS2 files"

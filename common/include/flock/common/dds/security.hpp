@@ -1,11 +1,15 @@
 #pragma once
 // DDS-Security for a participant (docs/security.md): an enclave is one process's folder of an
 // SROS2-layout keystore (scripts/keystore.sh), DIR/enclaves/NAME/{cert.pem, key.pem,
-// identity_ca.cert.pem, permissions_ca.cert.pem, governance.p7s, permissions.p7s}. check_enclave()
-// reads and verifies it before Fast DDS does, so that a missing file, an unreadable key, a
-// certificate of another CA, an expired certificate or a document signed by another permissions CA
-// is an error naming the file, not a participant that fails to start for a reason only Fast DDS's
-// log knows.
+// identity_ca.cert.pem, identity_crl.pem, permissions_ca.cert.pem, governance.p7s, permissions.p7s}.
+// check_enclave() reads and verifies it before Fast DDS does, so that a missing file, an unreadable
+// key, a certificate of another CA, an expired or revoked certificate or a document signed by
+// another permissions CA is an error naming the file, not a participant that fails to start for a
+// reason only Fast DDS's log knows.
+//
+// identity_crl.pem is the identity CA's certificate revocation list (keystore.sh revoke). Fast DDS
+// 2.9 reads it (dds.sec.auth.builtin.PKI-DH.identity_crl) when the participant is created and
+// then refuses every remote participant whose certificate it lists, in each handshake.
 //
 // The vehicle id is bound to the identity through partitions: the writers of an agent or the
 // leader publish in the swarm's partition and in "@v<N>", which only vehicle N's signed
@@ -29,8 +33,12 @@
 
 namespace flock::dds {
 
-/// The files of an enclave, in the order check_enclave reads them.
-inline constexpr const char* kEnclaveFiles[] = {"identity_ca.cert.pem", "cert.pem", "key.pem",
+/// The identity CA's revocation list in an enclave. keystore.sh create, enclave and revoke always
+/// write it; an enclave of a keystore made before revocation existed has none, and then none of
+/// its certificates is checked for revocation.
+inline constexpr const char* kEnclaveCrlFile = "identity_crl.pem";
+/// The files of an enclave, in the order check_enclave reads them; all but kEnclaveCrlFile required.
+inline constexpr const char* kEnclaveFiles[] = {"identity_ca.cert.pem",    "cert.pem",       kEnclaveCrlFile, "key.pem",
                                                  "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
 
 struct EnclaveInfo {
@@ -40,11 +48,14 @@ struct EnclaveInfo {
 };
 
 /// Verifies the enclave folder: every file present and readable, the certificate signed by the
-/// identity CA and valid now, the key the certificate's, governance and permissions signed by the
-/// permissions CA. Errors (DdsErrc::kSecurity) name the file and what is wrong with it.
+/// identity CA, valid now and not on the enclave's CRL (if it has one: a CRL that is not the
+/// identity CA's, or not valid now, is an error too, as it is for Fast DDS), the key the
+/// certificate's, governance and permissions signed by the permissions CA. Errors
+/// (DdsErrc::kSecurity) name the file and what is wrong with it.
 std::expected<EnclaveInfo, DdsError> check_enclave(const std::string& dir);
 
-/// Sets the builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins on `qos`, with the enclave's files.
+/// Sets the builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins on `qos`, with the enclave's
+/// files; the CRL (identity_crl) when the enclave has one.
 void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& dir);
 
 /// "@v<N>": vehicle N's partition; parse_vehicle_partition is its inverse (nullopt: not one).
