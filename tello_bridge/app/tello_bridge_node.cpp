@@ -19,7 +19,7 @@ std::expected<std::unique_ptr<TelloBridgeNode>, std::string> TelloBridgeNode::cr
   auto driver = tello::TelloDriver::create(options.driver);
   if (!driver) return std::unexpected(driver.error());
   std::unique_ptr<TelloBridgeNode> self(new TelloBridgeNode(std::move(options), std::move(*driver)));
-  self->driver_.start(app::mono_now_s());  // rc 0 0 0 0 to every drone, then `command`: before DDS
+  self->driver_.start(app::mono_now_s());  // `command` to every drone, before DDS (the hover follows its ok)
   tello::HoverWatchdogConfig wd;
   wd.local_ip = self->options_.driver.local_ip;
   wd.stall_after_s = self->options_.stall_hover_s;
@@ -228,6 +228,13 @@ void TelloBridgeNode::log_events() {
   }
 }
 
+void TelloBridgeNode::arm_watchdog() {
+  for (int id : driver_.vehicle_ids()) {
+    const tello::DroneStatus* st = driver_.status(id);
+    if (st != nullptr && st->command_acknowledged) (void)watchdog_->arm(st->endpoint);
+  }
+}
+
 void TelloBridgeNode::publish_status(double now_s) {
   if (now_s - last_status_s_ < options_.status_period_s) return;
   last_status_s_ = now_s;
@@ -262,6 +269,7 @@ void TelloBridgeNode::shutdown() {
   const double end_s = now_s + options_.shutdown_flush_s;
   while (app::mono_now_s() < end_s) {
     (void)driver_.poll(app::mono_now_s(), 10);
+    arm_watchdog();
     watchdog_->feed();
   }
   log_events();
@@ -294,6 +302,7 @@ int TelloBridgeNode::run(app::StopSignal& stop) {
     if (auto polled = driver_.poll(app::mono_now_s(), 5); !polled && limiter_.allow("socket")) {
       log_->error("Tello socket: {}", polled.error().message);
     }
+    arm_watchdog();
     log_events();
     publish_status(app::mono_now_s());
   }

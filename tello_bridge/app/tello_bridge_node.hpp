@@ -10,9 +10,10 @@
 // future stamp refused); the mission reader is VOLATILE, so a restarted bridge never replays the
 // topic's history (an old TAKEOFF). After a TAKEOFF, EMERGENCY commands still in flight are
 // ignored (ArmingGuard). A velocity command that fails validation makes its drone hover.
-// Lifecycle (issue 9): create() hovers every drone (`rc 0 0 0 0`, then the handshake) before it
-// touches DDS, so a restarted bridge stops a stale rc at once; a HoverWatchdog thread hovers every
-// drone when the loop stalls for stall_hover_s; under systemd the loop feeds WatchdogSec
+// Lifecycle (issue 9): create() starts the handshake (`command`, the first datagram a drone hears;
+// `rc 0 0 0 0` right after its `ok`) before it touches DDS, so a restarted bridge stops a stale rc
+// as soon as the drone answers; a HoverWatchdog thread hovers every drone that acknowledged
+// `command` when the loop stalls for stall_hover_s; under systemd the loop feeds WatchdogSec
 // (sd_notify WATCHDOG=1). Poses are kept for this bridge's drones only (valid samples), and the
 // inbox holds at most kMaxInbox samples (the oldest velocity command goes first; dropped ones
 // are counted and logged).
@@ -75,6 +76,8 @@ class TelloBridgeNode {
   void apply(const msg::VelocityCommand& c, double now_s);
   void apply(const msg::MissionCommand& m, double now_s);
   void log_events();
+  /// Arms the HoverWatchdog for every drone that acknowledged `command` (before that it hovers none).
+  void arm_watchdog();
   void publish_status(double now_s);
   void shutdown();
   void enqueue(Inbox item);

@@ -118,6 +118,7 @@ void TelloDriver::flush(double /*now_s*/) {
     }
     d.status.phase = d.link.phase();
     d.status.flight = d.link.flight();
+    d.status.command_acknowledged = d.link.command_acknowledged();
     d.status.state_stats = d.state.stats();
   }
 }

@@ -44,7 +44,10 @@ std::optional<EmulatorReply> TelloEmulator::handle(std::string_view raw, double 
     return std::optional<EmulatorReply>{EmulatorReply{std::move(text), now_s + delay_s}};
   };
   if (!sdk_mode_) {
-    if (cmd != "command") return std::nullopt;
+    if (cmd != "command") {
+      ++ignored_before_command_;
+      return std::nullopt;
+    }
     sdk_mode_ = true;
     last_command_s_ = now_s;
     return reply("ok");

@@ -71,8 +71,7 @@ void TelloLink::start(double now_s) {
   in_flight_.reset();
   phase_ = LinkPhase::failed;
   next_handshake_s_ = now_s;
-  if (may_be_airborne()) send_hover(now_s);  // a drone still in SDK mode stops its last rc at once
-  pump(now_s);
+  pump(now_s);  // `command` first: the hover waits for its `ok` (complete())
 }
 
 void TelloLink::send_hover(double now_s) {
@@ -98,10 +97,12 @@ TelloLink::Pending TelloLink::make_mission(Mission mission) const {
 void TelloLink::request(Mission mission, double now_s) {
   if (mission == Mission::emergency) {
     std::erase_if(queue_, [](const Pending& p) { return p.kind == Kind::mission; });
-    if (in_flight_ && in_flight_->kind == Kind::speed) queue_.push_front(std::move(*in_flight_));
-    in_flight_.reset();
     flight_ = FlightState::landed;
-    send_replied(make_mission(mission), now_s);
+    if (command_sent_) {
+      send_emergency(now_s);
+    } else {
+      emergency_pending_ = true;  // pump() sends it right after the first `command`
+    }
     pump(now_s);
     return;
   }
@@ -159,6 +160,7 @@ void TelloLink::send_replied(Pending pending, double now_s) {
   pending.sent_s = now_s;
   send(pending.text, now_s);
   last_replied_send_s_ = now_s;
+  if (pending.kind == Kind::handshake) command_sent_ = true;
   if (pending.kind == Kind::mission && pending.mission == Mission::takeoff && flight_ != FlightState::taking_off) {
     flight_before_takeoff_ = flight_;
     flight_ = FlightState::taking_off;
@@ -167,12 +169,19 @@ void TelloLink::send_replied(Pending pending, double now_s) {
   in_flight_ = std::move(pending);
 }
 
+void TelloLink::send_emergency(double now_s) {
+  if (in_flight_ && in_flight_->kind == Kind::speed) queue_.push_front(std::move(*in_flight_));
+  in_flight_.reset();  // a handshake in flight is started again after it (pump)
+  send_replied(make_mission(Mission::emergency), now_s);
+}
+
 void TelloLink::complete(bool ok, std::string_view reply, double now_s) {
   Pending done = std::move(*in_flight_);
   in_flight_.reset();
   switch (done.kind) {
     case Kind::handshake:
       if (ok) {
+        command_acknowledged_ = true;
         emit(LinkEventKind::handshake_ok, done.text, std::string(reply), now_s);
         if (may_be_airborne()) send_hover(now_s);  // SDK mode is on now: the rc is heard for sure
         phase_ = LinkPhase::configuring;
@@ -254,6 +263,10 @@ void TelloLink::pump(double now_s) {
     hs.text = "command";
     hs.timeout_s = params_.handshake_timeout_s;
     send_replied(std::move(hs), now_s);
+  }
+  if (emergency_pending_ && command_sent_) {
+    emergency_pending_ = false;
+    send_emergency(now_s);
   }
 
   const bool spaced = !last_replied_send_s_ || now_s - *last_replied_send_s_ >= params_.min_command_interval_s;

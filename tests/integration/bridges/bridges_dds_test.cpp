@@ -326,13 +326,12 @@ TEST(BridgesDds, TelloBridgeFliesCommandsAndReportsStatus) {
   fake.join();
 
   const auto heard = tello.heard();
-  ASSERT_GE(heard.size(), 4U);
-  EXPECT_EQ(heard[0], "rc 0 0 0 0") << "a (re)started bridge hovers every drone first";
-  EXPECT_EQ(heard[1], "command");
-  EXPECT_EQ(heard[2], "rc 0 0 0 0") << "and again once SDK mode is acknowledged";
-  EXPECT_EQ(heard[3], "speed 50");
+  ASSERT_GE(heard.size(), 3U);
+  EXPECT_EQ(heard[0], "command") << "the first datagram a drone hears (Tello SDK 2.0: SDK mode)";
+  EXPECT_EQ(heard[1], "rc 0 0 0 0") << "a (re)started bridge hovers every drone once SDK mode is acknowledged";
+  EXPECT_EQ(heard[2], "speed 50");
   ASSERT_NE(std::find(heard.begin(), heard.end(), "takeoff"), heard.end());
-  // The hover rc is sent at start-up and at the takeoff too, so only what came after the commands
+  // The hover rc is sent after the handshake and at the takeoff too, so only what came after the commands
   // stopped counts: the drone flew a non-zero rc when they stopped, then heard the hover rc, then
   // `land`.
   ASSERT_LE(stalled_at, heard.size());

@@ -1,8 +1,10 @@
 // HoverWatchdog on loopback: a loop that keeps feeding it sends nothing; a loop that stops
 // (issue 9 item 7: "a watchdog thread that hovers every drone if the main loop stalls") gets
-// `rc 0 0 0 0` to every drone within the stall time, again while the stall lasts, and no more
-// once it is fed again. Its guardian process hovers every drone when the bridge is killed
-// (SIGKILL: no destructor, no thread left), and stays silent when the bridge shuts down.
+// `rc 0 0 0 0` to every armed drone within the stall time, again while the stall lasts, and no
+// more once it is fed again. Its guardian process hovers every armed drone when the bridge is
+// killed (SIGKILL: no destructor, no thread left), and stays silent when the bridge shuts down.
+// A drone not armed (it has not acknowledged `command`: not in SDK mode) hears nothing from either:
+// the first datagram a drone gets is `command` (Tello SDK 2.0).
 
 #include "flock/tello/hover_watchdog.hpp"
 
@@ -11,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include <csignal>
 #include <sys/wait.h>
@@ -36,6 +39,7 @@ struct Drone {
 TEST(HoverWatchdog, AFedLoopSendsNothing) {
   Drone a;
   auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 0.2, 0.5}).value();
+  ASSERT_TRUE(sut->arm(a.socket.local_endpoint()));
   sut->start();
   const auto end = Clock::now() + std::chrono::milliseconds(800);
   while (Clock::now() < end) {
@@ -54,6 +58,8 @@ TEST(HoverWatchdog, AStalledLoopHoversEveryDroneThenAgainUntilFed) {
   auto sut =
       HoverWatchdog::create({{a.socket.local_endpoint(), b.socket.local_endpoint()}, "127.0.0.1", kStall_s, kResend_s})
           .value();
+  ASSERT_TRUE(sut->arm(a.socket.local_endpoint()));
+  ASSERT_TRUE(sut->arm(b.socket.local_endpoint()));
   const auto t0 = Clock::now();
   sut->start();  // and no feed() after it: the loop "hangs"
 
@@ -80,14 +86,53 @@ TEST(HoverWatchdog, AStalledLoopHoversEveryDroneThenAgainUntilFed) {
   EXPECT_EQ(sut->stalls(), 1U);
 }
 
-// A stand-in for flock-tello-bridge in a child process: arms a watchdog (and so its guardian) for
-// the given drones, then either dies by SIGKILL or shuts down through the destructor.
-pid_t fork_bridge(std::vector<udp::Endpoint> drones, bool killed) {
+TEST(HoverWatchdog, AStallHoversOnlyTheDronesArmedSoFar) {
+  Drone a;  // never acknowledged `command`
+  Drone b;
+  auto sut =
+      HoverWatchdog::create({{a.socket.local_endpoint(), b.socket.local_endpoint()}, "127.0.0.1", 0.1, 0.1}).value();
+  ASSERT_TRUE(sut->arm(b.socket.local_endpoint()));
+  ASSERT_TRUE(sut->arm(b.socket.local_endpoint()));  // again: nothing changes
+  sut->start();  // and no feed(): stalled
+
+  EXPECT_EQ(b.next(1000), "rc 0 0 0 0");
+  EXPECT_EQ(b.next(1000), "rc 0 0 0 0");
+  EXPECT_EQ(a.next(300), "");
+  EXPECT_TRUE(sut->armed(b.socket.local_endpoint()));
+  EXPECT_FALSE(sut->armed(a.socket.local_endpoint()));
+}
+
+TEST(HoverWatchdog, AStallBeforeAnyDroneIsArmedSendsNothing) {
+  Drone a;
+  auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 0.05, 0.05}).value();
+  sut->start();  // never fed
+
+  EXPECT_EQ(a.next(500), "");
+  EXPECT_GE(sut->stalls(), 1U) << "the stall was seen";
+  EXPECT_EQ(sut->hovers_sent(), 0U);
+}
+
+TEST(HoverWatchdog, ArmingADroneItDoesNotKnowIsRefused) {
+  Drone a;
+  Drone other;
+  auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 5.0, 5.0}).value();
+
+  EXPECT_FALSE(sut->arm(other.socket.local_endpoint()));
+  EXPECT_FALSE(sut->armed(other.socket.local_endpoint()));
+}
+
+// A stand-in for flock-tello-bridge in a child process: makes a watchdog (and so its guardian)
+// for the given drones, arms `armed` of them, then either dies by SIGKILL or shuts down through
+// the destructor.
+pid_t fork_bridge(std::vector<udp::Endpoint> drones, std::vector<udp::Endpoint> armed, bool killed) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   {
     auto wd = HoverWatchdog::create({std::move(drones), "127.0.0.1", 5.0, 5.0});
     if (!wd) ::_exit(3);
+    for (const auto& d : armed) {
+      if (!(*wd)->arm(d)) ::_exit(4);
+    }
     if (killed) ::kill(::getpid(), SIGKILL);
   }
   ::_exit(0);
@@ -99,10 +144,11 @@ int wait_exit(pid_t pid) {
   return status;
 }
 
-TEST(HoverWatchdog, AKilledBridgeLeavesEveryDroneHovering) {
+TEST(HoverWatchdog, AKilledBridgeLeavesEveryArmedDroneHovering) {
   Drone a;
   Drone b;
-  const pid_t bridge = fork_bridge({a.socket.local_endpoint(), b.socket.local_endpoint()}, true);
+  const std::vector<udp::Endpoint> both{a.socket.local_endpoint(), b.socket.local_endpoint()};
+  const pid_t bridge = fork_bridge(both, both, true);
   const int status = wait_exit(bridge);
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the stand-in bridge did not die by SIGKILL";
   const auto t0 = Clock::now();
@@ -112,9 +158,28 @@ TEST(HoverWatchdog, AKilledBridgeLeavesEveryDroneHovering) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
 }
 
+TEST(HoverWatchdog, AKilledBridgeHoversOnlyTheDronesThatAcknowledgedCommand) {
+  Drone a;  // armed
+  Drone b;  // never acknowledged `command`
+  const pid_t bridge =
+      fork_bridge({a.socket.local_endpoint(), b.socket.local_endpoint()}, {a.socket.local_endpoint()}, true);
+  const int status = wait_exit(bridge);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the stand-in bridge did not die by SIGKILL";
+  EXPECT_EQ(a.next(1000), "rc 0 0 0 0");
+  EXPECT_EQ(b.next(500), "");
+}
+
+TEST(HoverWatchdog, AKilledBridgeWithNoDroneArmedSendsNothing) {
+  Drone a;
+  const pid_t bridge = fork_bridge({a.socket.local_endpoint()}, {}, true);
+  const int status = wait_exit(bridge);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the stand-in bridge did not die by SIGKILL";
+  EXPECT_EQ(a.next(500), "");
+}
+
 TEST(HoverWatchdog, ABridgeThatShutsDownReleasesItsGuardianSilently) {
   Drone a;
-  const pid_t bridge = fork_bridge({a.socket.local_endpoint()}, false);
+  const pid_t bridge = fork_bridge({a.socket.local_endpoint()}, {a.socket.local_endpoint()}, false);
   const int status = wait_exit(bridge);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
   EXPECT_EQ(a.next(500), "");
@@ -123,6 +188,7 @@ TEST(HoverWatchdog, ABridgeThatShutsDownReleasesItsGuardianSilently) {
 TEST(HoverWatchdog, TheGuardianOutlivesATermSignalAndIsReapedByTheDestructor) {
   Drone a;
   auto sut = HoverWatchdog::create({{a.socket.local_endpoint()}, "127.0.0.1", 5.0, 5.0}).value();
+  ASSERT_TRUE(sut->arm(a.socket.local_endpoint()));  // so a guardian that wrongly hovered would be heard
   const pid_t guardian = sut->guardian_pid();
   ASSERT_GT(guardian, 0);
   ASSERT_EQ(::kill(guardian, SIGTERM), 0);  // a Ctrl-C / SIGTERM to the process group reaches it too
@@ -132,6 +198,13 @@ TEST(HoverWatchdog, TheGuardianOutlivesATermSignalAndIsReapedByTheDestructor) {
   sut.reset();
   EXPECT_EQ(::kill(guardian, 0), -1) << "the guardian outlived the watchdog";
   EXPECT_EQ(a.next(300), "");
+}
+
+TEST(HoverWatchdog, MoreDronesThanTheGuardianCanTellApartAreRefusedWithTheCount) {
+  const std::vector<udp::Endpoint> drones(HoverWatchdog::kMaxDrones + 1, udp::Endpoint{kLoopback, 9});
+  const auto sut = HoverWatchdog::create({drones, "127.0.0.1", 0.3, 0.5, false});
+  ASSERT_FALSE(sut.has_value());
+  EXPECT_NE(sut.error().find("256 drones"), std::string::npos) << sut.error();
 }
 
 TEST(HoverWatchdog, NonPositiveTimesAreRefusedByName) {

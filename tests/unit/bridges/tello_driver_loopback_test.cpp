@@ -1,7 +1,9 @@
 // TelloDriver against fake Tellos on loopback addresses (127.0.0.2, 127.0.0.3, same port):
-// handshake order, takeoff/land waiting for ok, rc values for yaw 0/90/180 and the speed scale,
-// the watchdog, keep-alive during a hold, error replies, and two drones kept apart.
+// handshake order (`command` first, also with a stalled HoverWatchdog), takeoff/land waiting for
+// ok, rc values for yaw 0/90/180 and the speed scale, the watchdog, keep-alive during a hold,
+// error replies, and two drones kept apart.
 
+#include "flock/tello/hover_watchdog.hpp"
 #include "flock/tello/tello_driver.hpp"
 #include "flock/tello/tello_emulator_endpoint.hpp"
 
@@ -37,7 +39,8 @@ struct Heard {
 };
 
 /// A fake Tello bound to ip:port. Replies "ok" after reply_delay_s unless `replies` says
-/// otherwise (an empty reply means silence); never replies to rc.
+/// otherwise (an empty reply means silence); never replies to rc. Replies go to the command's
+/// sender (the driver's socket: a HoverWatchdog's rc comes from a socket of its own).
 class FakeTello {
  public:
   FakeTello(std::uint32_t ip, std::uint16_t port) : sock_(udp::UdpSocket::open(udp::Endpoint{ip, port}).value()) {}
@@ -49,8 +52,8 @@ class FakeTello {
       if (!got) break;
       const std::string text(reinterpret_cast<const char*>(buf.data()), got->bytes);
       heard.push_back({now, text});
-      driver_ = got->from;
       if (text.starts_with("rc ")) continue;
+      driver_ = got->from;
       const auto it = replies.find(text);
       const std::string reply = it == replies.end() ? "ok" : it->second;
       if (!reply.empty()) due_.push_back({now + reply_delay_s, reply});
@@ -153,12 +156,53 @@ TEST(TelloDriverLoopback, HandshakeComesFirst) {
   lab.run(0.3);
 
   const auto heard = lab.a->texts();
-  ASSERT_GE(heard.size(), 5U);
-  EXPECT_EQ(heard[0], "rc 0 0 0 0");
-  EXPECT_EQ(heard[1], "command");
-  EXPECT_EQ(heard[2], "rc 0 0 0 0");
-  EXPECT_EQ(heard[3], "speed 50");
-  EXPECT_EQ(heard[4], "takeoff");
+  ASSERT_GE(heard.size(), 4U);
+  EXPECT_EQ(heard[0], "command");
+  EXPECT_EQ(heard[1], "rc 0 0 0 0");
+  EXPECT_EQ(heard[2], "speed 50");
+  EXPECT_EQ(heard[3], "takeoff");
+}
+
+TEST(TelloDriverLoopback, AFreshBridgeSendsOnlyCommandUntilItIsAnsweredEvenWithItsLoopStalled) {
+  // A fresh bridge: the driver shakes hands, and its HoverWatchdog runs without a feed (a loop
+  // that stalls at once), while the drone leaves `command` unanswered. The watchdog fires but the
+  // drone is not in SDK mode: it hears `command` and nothing else. Once it answers, the bridge arms
+  // the watchdog for it (as TelloBridgeNode does, from command_acknowledged) and hovers follow.
+  TelloLinkParams params = fast_link();
+  params.handshake_backoff_s = 0.2;  // the handshake keeps trying within the test's second
+  Lab lab(params);
+  lab.a->replies["command"] = "";  // silent
+  const udp::Endpoint drone = lab.driver->status(2)->endpoint;
+  HoverWatchdogConfig wd_config{{drone}, "127.0.0.1", 0.05, 0.05};
+  wd_config.guardian = false;
+  auto watchdog = HoverWatchdog::create(wd_config).value();
+  const auto arm_acknowledged = [&](double) {
+    if (lab.driver->status(2)->command_acknowledged) watchdog->arm(drone);
+  };
+  lab.driver->request(2, Mission::takeoff, now_s());
+  lab.driver->set_rc(2, RcCommand{0, 20, 0, 0}, now_s());
+
+  lab.driver->start(now_s());
+  watchdog->start();  // never fed
+  lab.run(0.8, arm_acknowledged);
+  const auto unanswered = lab.a->texts();
+  const auto stalls_unanswered = watchdog->stalls();
+  const auto hovers_unanswered = watchdog->hovers_sent();
+  lab.a->replies.erase("command");
+  lab.run(0.5, arm_acknowledged);
+
+  ASSERT_FALSE(unanswered.empty());
+  for (const auto& text : unanswered) EXPECT_EQ(text, "command") << "sent before `command` was answered";
+  EXPECT_GE(stalls_unanswered, 1U) << "the watchdog saw the stall";
+  EXPECT_EQ(hovers_unanswered, 0U);
+  EXPECT_TRUE(lab.driver->status(2)->command_acknowledged);
+  EXPECT_TRUE(watchdog->armed(drone));
+  EXPECT_GE(watchdog->hovers_sent(), 1U) << "an armed drone is hovered on a stall";
+  const auto heard = lab.a->texts();
+  ASSERT_GT(heard.size(), unanswered.size() + 1);
+  EXPECT_EQ(heard[0], "command");
+  EXPECT_EQ(heard[unanswered.size()], "command") << "the attempt the drone answers";
+  EXPECT_EQ(heard[unanswered.size() + 1], "rc 0 0 0 0");
 }
 
 TEST(TelloDriverLoopback, TakeoffAndLandWaitForOk) {
@@ -352,8 +396,8 @@ TEST(TelloDriverLoopback, RestartedDriverTakesBackAFlyingDroneWithoutTakeoff) {
   run(after, 0.3, &second);
 
   ASSERT_GT(fake->heard.size(), restart_at + 2);
-  EXPECT_EQ(fake->heard[restart_at].text, "rc 0 0 0 0");  // a restarted bridge hovers before anything
-  EXPECT_EQ(fake->heard[restart_at + 1].text, "command");
+  EXPECT_EQ(fake->heard[restart_at].text, "command");  // a restarted bridge shakes hands first
+  EXPECT_EQ(fake->heard[restart_at + 1].text, "rc 0 0 0 0");  // and hovers the moment it is answered
   EXPECT_EQ(after.status(2)->flight, FlightState::unknown);
   EXPECT_GE(fake->count("rc 0 25 0 0"), 1U);
   EXPECT_EQ(fake->count("takeoff"), 1U);

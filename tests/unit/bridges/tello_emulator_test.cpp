@@ -12,11 +12,22 @@ namespace flock::tello {
 namespace {
 
 TEST(TelloEmulator, IgnoresEverythingBeforeCommand) {
+  // Tello SDK 2.0: the drone enters SDK mode on `command`; before it, nothing is answered or obeyed.
   TelloEmulator sut;
 
   EXPECT_FALSE(sut.handle("takeoff", 0.0).has_value());
+  EXPECT_FALSE(sut.handle("rc 0 50 0 0", 0.0).has_value());
+  EXPECT_FALSE(sut.handle("emergency", 0.0).has_value());
+  EXPECT_FALSE(sut.handle("speed 20", 0.0).has_value());
+  sut.tick(1.0);
+  EXPECT_FALSE(sut.sdk_mode());
+  EXPECT_EQ(sut.flight(), EmulatedFlight::landed);
+  EXPECT_EQ(sut.ignored_before_command(), 4U);
   EXPECT_EQ(sut.handle("command\r\n", 0.1)->text, "ok");
   EXPECT_TRUE(sut.sdk_mode());
+  EXPECT_EQ(sut.speed_cm_s(), 100) << "the `speed 20` before `command` was not applied";
+  EXPECT_EQ(sut.handle("takeoff", 0.2)->text, "ok");
+  EXPECT_EQ(sut.ignored_before_command(), 4U);
 }
 
 TEST(TelloEmulator, TakeoffRepliesOkWhenAirborne) {
@@ -152,6 +163,7 @@ TEST(TelloEmulator, ClosedLoopWithTelloLinkHoldsFiveMinutesWithoutAutoLanding) {
     drone.tick(t);
   }
 
+  EXPECT_EQ(drone.ignored_before_command(), 0U) << "the link's first datagram is `command`";
   EXPECT_EQ(drone.flight(), EmulatedFlight::flying);
   EXPECT_EQ(drone.auto_landings(), 0U);
   EXPECT_EQ(drone.rc(), kRcHover) << "the link's watchdog turned the silent agent into a hover";

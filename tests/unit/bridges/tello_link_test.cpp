@@ -1,5 +1,6 @@
-// TelloLink with simulated time: handshake order, replied commands, retries, error replies, rc
-// rate limiting, the watchdog and the 15 s auto-land rule over a long hold.
+// TelloLink with simulated time: handshake order (`command` is the first datagram, whatever was
+// requested before it or how long the drone takes to answer it), replied commands, retries, error
+// replies, rc rate limiting, the watchdog and the 15 s auto-land rule over a long hold.
 
 #include "flock/tello/tello_link.hpp"
 
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <string>
+#include <vector>
 
 namespace flock::tello {
 namespace {
@@ -79,7 +82,7 @@ std::vector<LinkEvent> events_of(TelloLink& link, LinkEventKind kind, std::vecto
   return out;
 }
 
-TEST(TelloLink, HoverFirstThenCommandThenHoverThenSpeed) {
+TEST(TelloLink, CommandFirstThenHoverThenSpeed) {
   TelloLink sut(TelloLinkParams{.speed_cm_s = 60});
   SimulatedTello drone(sut);
   sut.request(Mission::takeoff, 0.0);
@@ -89,32 +92,78 @@ TEST(TelloLink, HoverFirstThenCommandThenHoverThenSpeed) {
   drone.collect(0.0);
   drone.run_until(1.0);
 
-  // Issue 9 item 7: `rc 0 0 0 0` at start-up and right after `command` is acknowledged.
+  // Tello SDK 2.0: the drone enters SDK mode on `command`; nothing may come before it. The hover
+  // (issue 9 item 7) goes out right after `command` is acknowledged, then the speed scale.
   const auto texts = drone.texts();
-  ASSERT_GE(texts.size(), 5U);
-  EXPECT_EQ(texts[0], "rc 0 0 0 0");
-  EXPECT_EQ(texts[1], "command");
-  EXPECT_EQ(texts[2], "rc 0 0 0 0");
-  EXPECT_EQ(texts[3], "speed 60");
-  EXPECT_EQ(texts[4], "takeoff");
+  ASSERT_GE(texts.size(), 4U);
+  EXPECT_EQ(texts[0], "command");
+  EXPECT_EQ(texts[1], "rc 0 0 0 0");
+  EXPECT_EQ(texts[2], "speed 60");
+  EXPECT_EQ(texts[3], "takeoff");
   EXPECT_EQ(sut.phase(), LinkPhase::ready);
 }
 
-TEST(TelloLink, HoverGoesOutAtStartAndTheMomentCommandIsAcknowledged) {
+TEST(TelloLink, OnlyCommandGoesOutAtStartAndTheHoverTheMomentItIsAcknowledged) {
   TelloLink sut;
-  SimulatedTello drone(sut);
-  drone.reply_delay_s = 0.3;
 
   sut.start(5.0);
   const auto at_start = sut.take_outgoing();
+  const bool acknowledged_before = sut.command_acknowledged();
   sut.on_reply("ok", 5.3);
   const auto at_ack = sut.take_outgoing();
 
-  ASSERT_EQ(at_start.size(), 2U);
-  EXPECT_EQ(at_start[0], "rc 0 0 0 0");
-  EXPECT_EQ(at_start[1], "command");
+  EXPECT_EQ(at_start, std::vector<std::string>{"command"});
+  EXPECT_FALSE(acknowledged_before);
+  EXPECT_TRUE(sut.command_acknowledged());
   ASSERT_FALSE(at_ack.empty());
   EXPECT_EQ(at_ack[0], "rc 0 0 0 0");
+}
+
+TEST(TelloLink, NothingButCommandGoesOutUntilTheDroneAnswersItWhateverTheWatchdogSays) {
+  // A fresh link to a drone that does not answer `command` for 6 s: velocity commands and a
+  // takeoff are waiting, and the silence of the agent passes the watchdog's hover (0.25 s) and land
+  // (2 s) times. The drone is not in SDK mode and flies nothing of ours: only `command` (and its
+  // retries) may reach it. Once it answers, the first thing after `command` is the hover.
+  TelloLinkParams params;
+  params.hover_after_s = 0.25;
+  params.land_after_s = 2.0;
+  params.handshake_timeout_s = 1.0;
+  params.handshake_backoff_s = 2.0;
+  TelloLink sut(params);
+  SimulatedTello drone(sut);
+  drone.replies["command"] = "";  // silent
+  sut.set_rc(RcCommand{0, 30, 0, 0}, 0.0);
+  sut.request(Mission::takeoff, 0.0);
+
+  sut.start(0.0);
+  drone.collect(0.0);
+  drone.run_until(6.0);
+  const auto unanswered = drone.texts();
+  drone.replies.erase("command");  // the drone answers from now on
+  drone.run_until(8.0);
+
+  ASSERT_FALSE(unanswered.empty());
+  for (const auto& text : unanswered) EXPECT_EQ(text, "command") << "sent before `command` was answered";
+  ASSERT_GT(drone.sent.size(), unanswered.size() + 1);
+  EXPECT_EQ(drone.sent[unanswered.size()].text, "command") << "the attempt the drone answers";
+  EXPECT_EQ(drone.sent[unanswered.size() + 1].text, "rc 0 0 0 0");
+  EXPECT_GE(drone.sent[unanswered.size() + 1].time_s,
+            drone.sent[unanswered.size()].time_s + drone.reply_delay_s - 1e-9)
+      << "the hover waited for the `ok`";
+  EXPECT_TRUE(sut.command_acknowledged());
+}
+
+TEST(TelloLink, AnEmergencyBeforeStartWaitsForCommandThenFollowsItAtOnce) {
+  TelloLink sut;
+
+  sut.request(Mission::emergency, 0.0);
+  const auto before_start = sut.take_outgoing();
+  sut.start(1.0);
+  const auto at_start = sut.take_outgoing();
+
+  EXPECT_TRUE(before_start.empty());
+  EXPECT_EQ(at_start, (std::vector<std::string>{"command", "emergency"}));
+  EXPECT_EQ(sut.flight(), FlightState::landed);
 }
 
 TEST(TelloLink, NoHoverAtStartForADroneKnownToBeLanded) {
@@ -140,8 +189,11 @@ TEST(TelloLink, NoHoverAtStartForADroneKnownToBeLanded) {
 TEST(TelloLink, NothingIsSentBeforeStart) {
   TelloLink sut;
   sut.request(Mission::takeoff, 0.0);
+  sut.request(Mission::land, 0.0);
+  sut.request(Mission::emergency, 0.0);
   sut.set_rc(RcCommand{10, 0, 0, 0}, 0.0);
   sut.tick(5.0);
+  sut.tick(10.0);  // past hover_after_s and land_after_s
 
   EXPECT_TRUE(sut.take_outgoing().empty());
 }

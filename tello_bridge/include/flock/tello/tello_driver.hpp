@@ -35,6 +35,7 @@ struct DroneStatus {
   udp::Endpoint endpoint;
   LinkPhase phase = LinkPhase::failed;
   FlightState flight = FlightState::unknown;
+  bool command_acknowledged = false;  ///< TelloLink::command_acknowledged: in SDK mode, heeds rc
   std::optional<TelloState> last_state;
   std::optional<double> last_state_s;
   std::optional<double> last_reply_s;

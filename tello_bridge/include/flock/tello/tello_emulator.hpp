@@ -54,6 +54,8 @@ class TelloEmulator {
   /// Every `takeoff` heard in SDK mode, refused ones (already airborne) included.
   [[nodiscard]] std::size_t takeoffs_heard() const { return takeoffs_heard_; }
   [[nodiscard]] std::optional<double> last_command_s() const { return last_command_s_; }
+  /// Datagrams heard before `command` (ignored: out of the SDK's protocol).
+  [[nodiscard]] std::size_t ignored_before_command() const { return ignored_before_command_; }
 
  private:
   TelloEmulatorParams params_;
@@ -65,6 +67,7 @@ class TelloEmulator {
   std::optional<double> last_command_s_;
   std::size_t auto_landings_ = 0;
   std::size_t takeoffs_heard_ = 0;
+  std::size_t ignored_before_command_ = 0;
 };
 
 /// The SDK 1.3 state string (`;\r\n` terminated); with a mission pad the 2.0 keys come first.

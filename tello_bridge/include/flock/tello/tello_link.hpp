@@ -4,15 +4,19 @@
 // the caller to send and log. No sockets, no threads, no logging.
 //
 // Contract:
-// - start() sends `rc 0 0 0 0` at once (a drone still in SDK mode from a bridge that died stops
-//   flying its last rc), then `command` (SDK mode), with retries; right after `command` is
-//   acknowledged `rc 0 0 0 0` again, then `speed <speed_cm_s>` so rc percentages have a known
-//   scale; then the link is ready. A failed handshake is retried after a backoff. Both hovers
-//   are sent only while the drone may be airborne (flying, or unknown after a restart).
+// - start() sends `command` (SDK mode) first, with retries. No datagram goes to the drone before
+//   `command` (the Tello SDK 2.0: the drone enters SDK mode on `command`, anything before it is
+//   out of protocol), and no rc before the drone acknowledged it: a drone not in SDK mode is not
+//   flying under our control and has nothing to hover. Right after `command` is acknowledged
+//   `rc 0 0 0 0` (a drone still in SDK mode from a bridge that died stops flying its last rc),
+//   then `speed <speed_cm_s>` so rc percentages have a known scale; then the link is ready. A
+//   failed handshake is retried after a backoff. The hover is sent only while the drone may be
+//   airborne (flying, or unknown after a restart).
 // - Commands that expect a reply (command, speed, takeoff, land, emergency) go one at a time,
 //   at least min_command_interval_s apart; each waits for `ok` up to its timeout and is re-sent
 //   up to max_attempts times. Any other reply (`error …`, `unknown command: …`) is surfaced as
-//   an event and ends the command (no retry). `emergency` jumps the queue and is sent at once.
+//   an event and ends the command (no retry). `emergency` jumps the queue and is sent at once;
+//   requested before the first `command` went out, it waits for it and follows it at once.
 //   A takeoff while flying, a land while landed and a mission already queued are ignored, so
 //   repeated mission samples (heartbeats) are harmless.
 // - `rc` (no reply) is rate-limited to one per rc_min_interval_s and is sent only while the
@@ -95,6 +99,9 @@ class TelloLink {
   [[nodiscard]] FlightState flight() const { return flight_; }
   [[nodiscard]] const RcCommand& current_rc() const { return current_rc_; }
   [[nodiscard]] bool awaiting_reply() const { return in_flight_.has_value(); }
+  /// The drone acknowledged `command` at least once: it is in SDK mode (until it reboots) and
+  /// heeds rc, so a hover (HoverWatchdog) means something to it.
+  [[nodiscard]] bool command_acknowledged() const { return command_acknowledged_; }
   [[nodiscard]] std::optional<double> last_send_s() const { return last_send_s_; }
   [[nodiscard]] const TelloLinkParams& params() const { return params_; }
 
@@ -113,6 +120,7 @@ class TelloLink {
   void send(std::string text, double now_s);
   void send_hover(double now_s);
   void send_replied(Pending pending, double now_s);
+  void send_emergency(double now_s);
   void complete(bool ok, std::string_view reply, double now_s);
   void emit(LinkEventKind kind, std::string command, std::string detail, double now_s);
   [[nodiscard]] Pending make_mission(Mission mission) const;
@@ -123,6 +131,9 @@ class TelloLink {
   FlightState flight_ = FlightState::unknown;
   FlightState flight_before_takeoff_ = FlightState::unknown;
   bool started_ = false;
+  bool command_sent_ = false;          ///< `command` went out at least once
+  bool command_acknowledged_ = false;  ///< and was answered `ok` at least once
+  bool emergency_pending_ = false;     ///< requested before the first `command` went out
   std::optional<Pending> in_flight_;
   std::deque<Pending> queue_;
   std::optional<double> last_replied_send_s_;
