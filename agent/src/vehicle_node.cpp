@@ -311,6 +311,7 @@ void VehicleNode::on_pose(const msg::MocapPose& p, const eprosima::fastdds::dds:
     const double rx_s = mono_now_s();
     if (pose_rx_s_ > 0.0) pose_interval_s_ += 0.1 * (std::min(rx_s - pose_rx_s_, 2.0 * dt_s_) - pose_interval_s_);
     pose_rx_s_ = rx_s;
+    recoveries_at_pose_ = participant_->recoveries();
     pose_rx_wall_s_ = wall_s();
     rx_delay_us_.add((pose_rx_wall_s_ - stamp_s) * 1e6);
     ++pose_seq_;
@@ -407,6 +408,7 @@ failsafe::Freshness VehicleNode::freshness(double now_s) const {
   failsafe::Freshness f;
   if (pose_) f.pose_age_s = now_s - pose_rx_s_;
   f.state_loss_fraction = state_loss_.loss_fraction(now_s);
+  f.dds_reconnecting = participant_->recoveries() > recoveries_at_pose_;
   for (const auto& [id, o] : others_) {
     if (o.state.role() == msg::ROLE_LEADER) {
       // A leader that hovers without its pose, lands or stopped its motors leads nowhere: lost.

@@ -257,6 +257,7 @@ std::map<std::string, Binding, std::less<>> bindings(Preset& p, std::string& way
       {"failsafe.link_hold_loss_fraction", real(fs.link_hold_loss_fraction)},
       {"failsafe.link_resume_loss_fraction", real(fs.link_resume_loss_fraction)},
       {"failsafe.link_land_after_s", real(fs.link_land_after_s)},
+      {"failsafe.reconnect_hold_s", real(fs.reconnect_hold_s)},
       {"dds.cell_size_m", real(p.cells.cell_size_m)},
       {"dds.cell_hysteresis_m", real(p.cells.hysteresis_m)},
   };
@@ -312,7 +313,8 @@ std::expected<Preset, ConfigError> preset_from_table(const ConfigTable& table, s
                                  {"failsafe.neighbour_timeout_s", fs.neighbour_timeout_s},
                                  {"failsafe.command_timeout_s", fs.command_timeout_s},
                                  {"failsafe.link_window_s", fs.link_window_s},
-                                 {"failsafe.link_land_after_s", fs.link_land_after_s}}) {
+                                 {"failsafe.link_land_after_s", fs.link_land_after_s},
+                                 {"failsafe.reconnect_hold_s", fs.reconnect_hold_s}}) {
     if (!(val > 0 && val < 60)) return fail(origin, line_of(key), std::string(key) + " must be in (0, 60) s");
   }
   for (const auto& [key, val] : {std::pair{"failsafe.link_hold_loss_fraction", fs.link_hold_loss_fraction},

@@ -28,13 +28,12 @@ if(TARGET flock-sim AND TARGET flock-mocap-bridge AND TARGET flock-tello-bridge 
       set_tests_properties(${name} PROPERTIES LABELS "integration;lab" RUN_SERIAL TRUE TIMEOUT ${timeout_s})
     endif()
   endforeach()
-  # Issue 12 against emulated Tellos: a secure lab and its intruders (docs/security.md). A lost
-  # secure handshake gets one more attempt (retry_once.sh), and a second one shows as skipped.
+  # Issue 12 against emulated Tellos: a secure lab and its intruders (docs/security.md).
   add_test(NAME lab_security_intruders
-    COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/security/retry_once.sh ${FLOCK_LAB_IT_DIR}/lab_security_intruders.sh
+    COMMAND bash ${FLOCK_LAB_IT_DIR}/lab_security_intruders.sh
             $<TARGET_FILE_DIR:flock-swarm> ${CMAKE_CURRENT_BINARY_DIR}/lab_security_intruders 137)
   set_tests_properties(lab_security_intruders PROPERTIES LABELS "integration;lab;security" RUN_SERIAL TRUE
-                       TIMEOUT 240 SKIP_RETURN_CODE 77)
+                       TIMEOUT 300)
 endif()
 # The virtual lab refuses addresses outside 127.0.0.0/8 before it opens a socket, so it can never
 # answer on a real lab network (the brief: loopback only).

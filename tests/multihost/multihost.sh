@@ -9,9 +9,9 @@
 # multicast discovery with DDS-Security (every process its own enclave of one keystore,
 # docs/security.md) and a fourth host on the same bridge, an intruder without a certificate: it
 # reads no state, and its HOLD and e-stop change nothing, while the swarm's operator certificate
-# on that same host reads every vehicle (so the intruder's network does reach the swarm). A lost
-# secure handshake (Fast DDS 2.9, docs/security.md "Limits") that keeps the swarm from forming
-# exits 77 (retry_once.sh runs it once more).
+# on that same host reads every vehicle (so the intruder's network does reach the swarm). A stalled
+# secure handshake is healed by the processes (docs/security.md): the monitor waits for every
+# vehicle before START.
 # After the swarm flies, host 3's link is cut: its agents lose their poses, hover and land, while
 # the others keep flocking safely. Needs root; exits 77 (skipped) otherwise. The namespaces are
 # always deleted (trap).
@@ -122,22 +122,15 @@ start 1 agent-2 "$BIN/flock-agent" --id 2 --status-file "$WORK/run/status/agent-
 for id in 3 4; do start 2 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
 for id in 5 6; do start 3 "agent-$id" "$BIN/flock-agent" --id "$id" --status-file "$WORK/run/status/agent-$id.json"; done
 # shellcheck disable=SC2046
-( on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 20 --out "$WORK/run" --no-plot \
+( on 1 "$BIN/flock-swarm" --attach --vehicles 6 --duration 40 --start-timeout-s 60 --out "$WORK/run" --no-plot \
   "${COMMON[@]}" $(enclave monitor) > "$WORK/swarm.out" 2>&1 ) &
 MON=$!
 PIDS+=($MON)
-wait_until 40 "the monitor saw every vehicle and sent START" grep -q "START" "$WORK/swarm.out"
-# known_limit: with security, a swarm that never came together is the lost handshake of
-# docs/security.md, not what this test is about: say so and exit 77.
-known_limit() {
-  [ "$MODE" = secure ] || fail "$1"
-  echo "KNOWN LIMIT: $1 (a lost DDS-Security handshake, Fast DDS 2.9): checks not run"
-  exit 77
-}
-grep -q "6 vehicles up" "$WORK/swarm.out" || known_limit "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
+wait_until 80 "the monitor saw every vehicle and sent START" grep -q "START" "$WORK/swarm.out"
+grep -q "6 vehicles up" "$WORK/swarm.out" || fail "not every vehicle was discovered across the hosts: $(cat "$WORK/swarm.out")"
 # The cut must meet a flocking swarm (every agent and the leader FLOCKING) 25 s into the mission
 # (the monitor's progress line t=25.0 s): the flock has formed and travels.
-( wait_until 20 "every vehicle flocks" flocking leader agent-2 agent-3 agent-4 agent-5 agent-6 ) || known_limit "not every vehicle flocks"
+wait_until 20 "every vehicle flocks" flocking leader agent-2 agent-3 agent-4 agent-5 agent-6
 if [ "$MODE" = secure ]; then
   # The intruder on host 4: same bridge, domain, swarm and profile, no certificate.
   intruder() { ip netns exec "${HOSTS[3]}" timeout -k 5 30 "$BIN/flock-ctl" "$@" "${COMMON[@]}"; }

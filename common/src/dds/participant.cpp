@@ -493,6 +493,7 @@ std::expected<void, DdsError> Participant::recreate(const std::string& reason) {
   {
     std::lock_guard lock(health_mutex_);
     health_.recovered(steady_s());
+    recoveries_ = health_.recoveries();
   }
   auto fail = [&](const DdsError& e) {
     log->error("re-creating the DDS participant failed: {}; this process has no DDS view", e.message);
@@ -527,11 +528,6 @@ std::expected<void, DdsError> Participant::recreate(const std::string& reason) {
 std::vector<PeerView> Participant::peers() const {
   std::lock_guard lock(health_mutex_);
   return health_.peers(steady_s());
-}
-
-int Participant::recoveries() const {
-  std::lock_guard lock(health_mutex_);
-  return health_.recoveries();
 }
 
 std::uint64_t Participant::writes_refused() const {

@@ -162,7 +162,8 @@ std::optional<Transition> ModeMachine::update(double now_s, const Freshness& fre
           auto again = update(now_s, fresh);
           return again ? again : std::optional<Transition>(Transition{Mode::kHold, m, r});
         }
-        if (now_s - entered_s_ >= params_.land_after_s) {
+        const double land_after_s = fresh.dds_reconnecting ? params_.reconnect_hold_s : params_.land_after_s;
+        if (now_s - entered_s_ >= land_after_s) {
           started_ = false;
           return go(Mode::kLanding, Reason::kPoseLost, now_s);
         }

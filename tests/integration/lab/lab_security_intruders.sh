@@ -9,7 +9,8 @@
 #    drops them and logs it (not-owner), and drone 2 keeps flying;
 #  - positive control: the swarm's own operator e-stops the lab and every Tello gets `emergency`.
 # A lost secure handshake (Fast DDS 2.9 never retries one, docs/security.md "Limits") can keep a
-# vehicle from flocking on a loaded host: then the test says so and exits 77 (retry_once.sh).
+# vehicle from flocking on a loaded host: the processes heal it (docs/security.md), and the test waits
+# for the swarm to assemble.
 VEHICLES=3
 source "$(dirname "$0")/lib.sh" "$@"
 KS="$WORK/keystore"
@@ -47,20 +48,18 @@ done
 OP=(--security "$KS/enclaves/operator")
 COMMON_PLAIN=("${COMMON[@]}")
 COMMON+=("${OP[@]}")  # ctl (lib.sh) is the swarm's operator from here on
-# Every drone must fly its agent's commands (all at once off the hover rc at some moment): a pair
-# whose handshake was lost (an agent and flock-tello-bridge) leaves its drone hovering, then landed
-# by the bridge's link watchdog.
-(
-  takeoff
-  ctl start --wait-s 5 --expect-vehicles "$VEHICLES"
-  wait_flying_commands 25
-  wait_for "all(sim.get('vehicle_%d_rc' % i, 'rc 0 0 0 0') != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1))" 20 \
-    "every drone flies its agent's commands"
-  check "'watchdog_land' not in log('tello-bridge')" "no drone was landed for want of commands"
-) || {
-  echo "KNOWN LIMIT: the secure lab never flew every vehicle (a lost DDS-Security handshake, Fast DDS 2.9); intruder checks not run"
-  exit 77
-}
+# Started one after another by hand, as a lab does: a stalled handshake is healed by the processes
+# (docs/security.md), so the swarm assembles before the mission.
+names=(leader)
+for i in $(seq 2 "$VEHICLES"); do names+=("agent-$i"); done
+wait_assembled "${names[@]}" 70
+# Every drone flies its agent's commands (all at once off the hover rc at some moment).
+takeoff
+ctl start --wait-s 5 --expect-vehicles "$VEHICLES"
+wait_flying_commands 25
+wait_for "all(sim.get('vehicle_%d_rc' % i, 'rc 0 0 0 0') != 'rc 0 0 0 0' for i in range(1, $VEHICLES + 1))" 20 \
+  "every drone flies its agent's commands"
+check "'watchdog_land' not in log('tello-bridge')" "no drone was landed for want of commands"
 IDS="range(1, $VEHICLES + 1)"
 name() { echo "('leader' if i == 1 else 'agent-%d' % i)"; }
 

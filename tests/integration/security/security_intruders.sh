@@ -17,13 +17,7 @@ SWARM=$!
 PIDS+=($SWARM)
 wait_for "'START' in out('swarm.out')" 60 "the secure swarm started"
 # The intruders meet a flying swarm: their HOLD, e-stop or bad samples would show in these modes.
-# A vehicle that never flocks missed START: with security on, the known cause is a pair whose
-# handshake Fast DDS 2.9 lost (docs/security.md, "Limits"). That is not what this test is about:
-# it says so and exits 77 (skipped; retry_once.sh tries once more first).
-( wait_flocking leader agent-2 agent-3 agent-4 20 ) || {
-  echo "KNOWN LIMIT: not every vehicle reached FLOCKING: a secure handshake was lost (Fast DDS 2.9); intruder checks not run"
-  exit 77
-}
+wait_flocking leader agent-2 agent-3 agent-4 20
 CTL="$BIN/flock-ctl"
 count_states() { grep -c "^state id" "$1" || true; }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# A secure 7-vehicle swarm (flock-swarm --secure: a keystore, an enclave per process) flocks as
-# the plain one does (dds_swarm_forms), every agent authenticates every other, the id binding
+# A secure 7-vehicle swarm (flock-swarm --secure: a keystore, an enclave per process, every process
+# started at once) flocks as the plain one does (dds_swarm_forms), every agent authenticates every
+# other (a stalled handshake is healed by a re-created participant, docs/security.md), the id binding
 # drops no legitimate sample, and (as root) a capture of the domain's traffic shows no endpoint
 # announcement in the clear: discovery and data are encrypted (docs/security.md).
 source "$(dirname "$0")/../dds/lib.sh"
@@ -17,23 +18,6 @@ fi
 check 's["unsafe_steps"] == 0' "no unsafe step"
 check 's["d_min_m"] >= 0.24' "d_min >= 0.24 m"
 check 'sup["unexpected_exits"] == 0' "no process died"
-# A pair of processes whose handshake Fast DDS 2.9 lost never sees each other (docs/security.md,
-# "Limits"): then the flock cannot be judged. Said, and skipped (exit 77; retry_once.sh tries
-# once more first).
-if ! FLOCK_BIN="$BIN" python3 - "$WORK/run" <<'PY'
-import json, os, sys
-run = sys.argv[1]
-names = ["leader"] + ["agent-%d" % i for i in range(2, 8)]
-seen = {n: json.load(open(os.path.join(run, "status", n + ".json")))["others_alive"] for n in names}
-missing = [n for n, k in seen.items() if k != 6]
-if missing:
-    print("KNOWN LIMIT: these vehicles did not see all 6 others (a lost secure handshake, Fast DDS 2.9): "
-          + ", ".join(f"{n} saw {seen[n]}" for n in missing) + "; the swarm stayed safe")
-    sys.exit(1)
-PY
-then
-  exit 77
-fi
 check 's["formation_time_s"] is not None' "the secure flock forms"
 check 's["order_mean"] >= 0.95' "order after formation >= 0.95"
 check 's["vehicles"] == 7' "all 7 vehicles observed"

@@ -82,6 +82,34 @@ TEST(ModeMachine, PoseLostHoversAfterTimeoutThenLandsAfterLandAfter) {
   EXPECT_EQ(sut.action(), Action::kLand);
 }
 
+// A pose lost while the process re-creates its DDS participant (docs/security.md): hover for
+// reconnect_hold_s (5 s by default) instead of land_after_s, resume when the pose is back, land
+// once it is over.
+Freshness reconnecting(double pose_age_s) {
+  Freshness f{pose_age_s, 0.0};
+  f.dds_reconnecting = true;
+  return f;
+}
+
+TEST(ModeMachine, PoseLostWhileReconnectingHoversUpToReconnectHoldThenResumes) {
+  ModeMachine sut = flocking_follower();
+  sut.update(1.0, reconnecting(kPoseTimeout_s * 2));
+  ASSERT_EQ(sut.mode(), Mode::kHold);
+  sut.update(1.0 + 4.9, reconnecting(5.0));
+  EXPECT_EQ(sut.mode(), Mode::kHold) << "still within the 5 s reconnect hold";
+  EXPECT_EQ(sut.action(), Action::kHover);
+  sut.update(6.0, fresh());
+  EXPECT_EQ(sut.mode(), Mode::kFlocking);
+}
+
+TEST(ModeMachine, PoseLostWhileReconnectingLandsAfterReconnectHold) {
+  ModeMachine sut = flocking_follower();
+  sut.update(1.0, reconnecting(kPoseTimeout_s * 2));
+  sut.update(1.0 + 5.0, reconnecting(5.0));
+  EXPECT_EQ(sut.mode(), Mode::kLanding);
+  EXPECT_EQ(sut.reason(), Reason::kPoseLost);
+}
+
 TEST(ModeMachine, PoseBackBeforeLandingResumesFlocking) {
   ModeMachine sut = flocking_follower();
   sut.update(1.0, {kPoseTimeout_s * 2, 0.0});

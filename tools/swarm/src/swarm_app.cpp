@@ -310,36 +310,38 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       return 1;
     }
     if (app::mono_now_s() - wait0 > o.start_timeout_s) {
+      // Not assembled: the vehicles the monitor does not hear, and those that do not hear every
+      // vehicle the monitor hears (a secure pair not authenticated, a lost link).
       const double now_s = app::mono_now_s();
-      std::vector<std::string> missing;
+      std::vector<std::string> problems;
+      std::set<int> missing;
       for (int id = 1; id <= o.vehicles; ++id) {
         const std::string why = (*monitor)->why_missing(static_cast<std::uint32_t>(id), participant_name(id), now_s);
-        if (!why.empty()) missing.push_back(fmt::format("vehicle {} ({}): {}", id, vehicle_name(id), why));
+        if (why.empty()) continue;
+        missing.insert(id);
+        problems.push_back(fmt::format("vehicle {} ({}): {}", id, vehicle_name(id), why));
       }
-      const int n_missing = static_cast<int>(missing.size());
-      if (n_missing == 0 && !o.attach) {
-        // Every vehicle is heard by the monitor, but some do not hear each other.
-        const auto partial = not_seeing_all(status_dir, o.vehicles);
-        if (partial.empty()) break;  // assembled just now
-        for (const auto& [id, unseen] : partial)
-          log->error("vehicle {} ({}) does not hear vehicle(s) {} (a secure pair not authenticated, or a lost link; "
-                     "its status file lists its DDS peers)", id, vehicle_name(id), fmt::join(unseen, ", "));
-        log->error("the swarm did not assemble in {:.0f} s: not starting; see {}/logs", o.start_timeout_s, o.out_dir);
+      if (!o.attach) {
+        for (auto [id, unseen] : not_seeing_all(status_dir, o.vehicles)) {
+          std::erase_if(unseen, [&](int other) { return missing.contains(other); });
+          if (missing.contains(id) || unseen.empty()) continue;
+          problems.push_back(fmt::format("vehicle {} ({}) does not hear vehicle(s) {}: a secure pair not "
+                                         "authenticated, or a lost link (its status file lists its DDS peers)",
+                                         id, vehicle_name(id), fmt::join(unseen, ", ")));
+        }
+      }
+      const int n = static_cast<int>(problems.size());
+      if (n == 0) break;  // assembled just now
+      if (n > o.allow_missing || static_cast<int>(missing.size()) == o.vehicles) {
+        for (const auto& p : problems) log->error("not assembled: {}", p);
+        log->error("{} of {} vehicles not assembled after {:.0f} s (--allow-missing {}): not starting; see {}/logs",
+                   n, o.vehicles, o.start_timeout_s, o.allow_missing, o.out_dir);
         (*monitor)->leave_domain();
         sup.stop_all();
         return 1;
       }
-      if (n_missing == 0) break;
-      if (n_missing > o.allow_missing || n_missing == o.vehicles) {
-        for (const auto& m : missing) log->error("missing {}", m);
-        log->error("{} of {} vehicles missing after {:.0f} s (--allow-missing {}): not starting; see {}/logs",
-                   n_missing, o.vehicles, o.start_timeout_s, o.allow_missing, o.out_dir);
-        (*monitor)->leave_domain();
-        sup.stop_all();
-        return 1;
-      }
-      for (const auto& m : missing) log->warn("starting without {}", m);
-      log->warn("starting with {} of {} vehicles (--allow-missing {})", o.vehicles - n_missing, o.vehicles,
+      for (const auto& p : problems) log->warn("starting without {}", p);
+      log->warn("starting with {} of {} vehicles assembled (--allow-missing {})", o.vehicles - n, o.vehicles,
                 o.allow_missing);
       start_timed_out = true;
       break;

@@ -145,7 +145,8 @@ class VehicleNode {
   const double obstacle_range_m_;  ///< a lost vehicle enters the clique within d_t of us
 
   mutable std::mutex mutex_;
-  std::size_t unseen_airframes_max_ = 0;  ///< the most airframes without a state at a status write
+  std::size_t unseen_airframes_max_ = 0;
+  int recoveries_at_pose_ = 0;  ///< the participant's re-creations when the latest own pose arrived  ///< the most airframes without a state at a status write
   // own pose
   std::optional<msg::MocapPose> pose_;
   double pose_rx_s_ = 0.0;

@@ -60,6 +60,10 @@ struct FailsafeParams {
   double link_hold_loss_fraction = 0.25;    ///< more lost than this: HOLD (link-degraded)
   double link_resume_loss_fraction = 0.15;  ///< HOLD (link-degraded) resumes at or below this
   double link_land_after_s = 3.0;           ///< still degraded this long after the hold began: land
+  /// A pose lost because this process re-created its DDS participant (a stalled secure handshake,
+  /// docs/security.md): hover up to this long for discovery and authentication to bring it back,
+  /// instead of land_after_s.
+  double reconnect_hold_s = 5.0;
 };
 
 struct ScenarioParams {

@@ -387,8 +387,8 @@ class Participant {
 
   /// The remote participants discovered, with their authentication state.
   std::vector<PeerView> peers() const;
-  /// Times this participant was re-created to heal a stalled handshake.
-  int recoveries() const;
+  /// Times this participant was re-created to heal a stalled handshake (lock-free).
+  int recoveries() const { return recoveries_.load(); }
   /// Writes refused so far because they came while the participant was re-created.
   std::uint64_t writes_refused() const;
   /// Re-creates the DomainParticipant and every entity in it now (what a stalled handshake
@@ -461,6 +461,7 @@ class Participant {
   std::unique_ptr<DiscoveryListener> discovery_listener_;
   mutable std::mutex own_prefix_mutex_;
   GuidPrefix own_prefix_{};
+  std::atomic<int> recoveries_{0};
   mutable std::mutex health_mutex_;  ///< health_, health_stop_
   PeerHealth health_;
   std::thread health_thread_;

@@ -51,6 +51,9 @@ struct Freshness {
   /// Fraction of the other vehicles' state samples lost recently (SampleLossWindow); nullopt =
   /// too few samples expected to tell.
   std::optional<double> state_loss_fraction = std::nullopt;
+  /// This process re-created its DDS participant since the latest own pose (a stalled secure
+  /// handshake healed): a pose lost meanwhile holds for reconnect_hold_s, not land_after_s.
+  bool dds_reconnecting = false;
 };
 
 /// The fraction of samples lost over a sliding window, from the senders' sequence numbers: a
