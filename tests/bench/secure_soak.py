@@ -8,11 +8,11 @@ With two busy loops loading both cores for the whole run:
             vehicles otherwise). Reported per start: assembled, the time from the last process
             spawned to START (flock-swarm's discovery_s), and the participants re-created to heal
             a stalled handshake (the processes' 'dds_recoveries' plus the monitor's, from its log).
-  restarts: one secure 7-vehicle swarm in flight in which agents 3 and 5 are SIGKILLed and
-            restarted at the same moment, --restarts times, RESTART_EVERY_S apart (two drone
-            computers rebooting together). A restart has *rejoined* when both new processes
-            report FLOCKING and hear the 6 other vehicles; reported: the time from the restart to
-            that, and the recoveries of the run.
+  restarts: one secure 7-vehicle swarm in flight in which agents 3 and 5 are SIGKILLed at the
+            same moment and restarted together 2 s later, --restarts times, RESTART_EVERY_S apart
+            (two drone computers rebooting together). A restart has *rejoined* when both new
+            processes report FLOCKING and hear the 6 other vehicles; reported: the time from the
+            restart to that, and the recoveries of the run.
 Any process that aborts (Fast DDS 2.9's assertion in PDP::check_remote_participant_liveliness
 aborts a peer that sees a participant leave) shows as an unexpected exit in supervisor.json.
 
@@ -87,7 +87,8 @@ def restarts(bin_dir, work, n):
     faults = []
     for k in range(n):
         t = FIRST_RESTART_S + k * RESTART_EVERY_S
-        faults += ["--fault", f"{t:g}:restart:3", "--fault", f"{t:g}:restart:5"]
+        faults += ["--fault", f"{t - 2:g}:kill:3", "--fault", f"{t - 2:g}:kill:5",
+                   "--fault", f"{t:g}:restart:3", "--fault", f"{t:g}:restart:5"]
     duration_s = FIRST_RESTART_S + n * RESTART_EVERY_S
     out_path = os.path.join(work, "restarts.out")
     with open(out_path, "w") as out_f:
@@ -101,8 +102,12 @@ def restarts(bin_dir, work, n):
             text = open(out_path).read()
             t = mission_t(text)
             st = {a: load(os.path.join(run, "status", a + ".json")) for a in ("agent-3", "agent-5")}
-            if pending is None and k < n and t is not None and t >= FIRST_RESTART_S + k * RESTART_EVERY_S:
-                pending = (k, time.monotonic(), {a: (s or {}).get("steps", 0) for a, s in st.items()})
+            if pending is None and k < n and t is not None and t >= FIRST_RESTART_S + k * RESTART_EVERY_S - 2:
+                # the kill: the killed processes' last step counts, then the restart 2 s later
+                old = {a: (s or {}).get("steps", 0) for a, s in st.items()}
+                while (mission_t(open(out_path).read()) or 0) < FIRST_RESTART_S + k * RESTART_EVERY_S:
+                    time.sleep(0.05)
+                pending = (k, time.monotonic(), old)
                 k += 1
             if pending is None:
                 continue

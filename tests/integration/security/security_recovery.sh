@@ -4,14 +4,14 @@
 # (--dds-stall-handshake-with, --dds-stall-handshake-once), every process started at once. The
 # pair is reported, a participant is re-created (agent 3's or agent 5's, by the rule), and the swarm
 # assembles: flock-swarm sends START only once every vehicle hears every other. In flight, agents 4
-# and 6 are killed and restarted at the same moment (two drone computers rebooting together): both
-# rejoin and fly FLOCKING again. No unsafe step throughout.
+# and 6 are SIGKILLed at the same moment and restarted together 2 s later (two drone computers
+# rebooting together): both rejoin and fly FLOCKING again. No unsafe step throughout.
 source "$(dirname "$0")/../dds/lib.sh"
 DOM=$((152 + DOMAIN_SHIFT))
 "$BIN/flock-swarm" --secure --vehicles 7 --preset paper-tuned --duration 45 --out "$WORK/run" --domain "$DOM" \
   --swarm it-heal --dds-profile udp_only --no-plot --log-level info \
   --vehicle-arg "3=--dds-stall-handshake-with=flock-agent-5" --vehicle-arg "3=--dds-stall-handshake-once" \
-  --fault 15:restart:4 --fault 15:restart:6 > "$WORK/swarm.out" 2>&1 &
+  --fault 15:kill:4 --fault 15:kill:6 --fault 17:restart:4 --fault 17:restart:6 > "$WORK/swarm.out" 2>&1 &
 SWARM=$!
 PIDS+=($SWARM)
 wait_for '"START" in out("swarm.out")' 70 "the swarm assembled and started"
@@ -20,8 +20,11 @@ check 'any("re-creating this process" in log(n) for n in ("agent-3", "agent-5"))
   "agent 3 or agent 5 re-created its participant"
 check 'any(re.search(r"still not authenticated \d+ s after its discovery", log(n)) for n in ("agent-3", "agent-5"))' \
   "the stalled pair was logged at warn"
-# Two agents restarted together, 15 s into the mission: back in FLOCKING within 30 s.
-wait_mission_t 16 40
+# Two agents killed 15 s into the mission and restarted at 17 s: back in FLOCKING within 30 s.
+wait_mission_t 18 40
+check 'sum(1 for l in out("swarm.out").splitlines() if re.search(r"started agent-[46] ", l)) == 4' \
+  "agents 4 and 6 were started twice each (killed, restarted)"
+wait_for 'all(st(n)["steps"] < 200 for n in ("agent-4", "agent-6"))' 10 "the restarted agents write their status"
 wait_for 'all(st(n)["mode"] == "FLOCKING" and len(st(n)["others_alive_ids"]) == 6 for n in ("agent-4", "agent-6"))' 30 \
   "agents 4 and 6, restarted together, hear every other vehicle and flock again"
 wait "$SWARM" || fail "flock-swarm exited $?"

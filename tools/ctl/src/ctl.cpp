@@ -225,6 +225,7 @@ int status(Ctx& c, double wait_s) {
   };
   if (auto r = c.participant->make_reader<msg::UavState>(cb); !r) return c.log->error("{}", r.error().message), 1;
   std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+  const auto peers = c.participant->peers();
   c.participant->close();  // no callback writes to `latest` while it is printed
   std::lock_guard lock(m);
   std::printf("%-4s %-8s %-10s %-14s %-28s %-24s %-8s %-8s %s\n", "id", "role", "mode", "reason", "position_enu_m",
@@ -239,6 +240,11 @@ int status(Ctx& c, double wait_s) {
   }
   if (latest.empty()) std::printf("(no vehicle seen in %.1f s on domain %d, swarm '%s')\n", wait_s, c.common.domain_id,
                                   c.common.swarm.c_str());
+  // Who this flock-ctl cannot see: the participants it discovered and their authentication.
+  std::printf("\n%-22s %-12s %-8s %-40s %s\n", "dds peer", "state", "for_s", "subject", "guid");
+  for (const auto& p : peers)
+    std::printf("%-22s %-12s %-8.1f %-40s %s\n", p.id.name.c_str(), dds::to_string(p.state), p.since_s,
+                p.id.subject.empty() ? "-" : p.id.subject.c_str(), p.id.guid.c_str());
   return 0;
 }
 
