@@ -171,9 +171,9 @@ cmd_create() {
 # readers accept a state or velocity_command for vehicle N only from a writer in "@v<N>".
 role_topics() {  # role_topics ROLE: sets PUB and SUB (space-separated topic names)
   case "$1" in
-    agent | leader) PUB="state velocity_command"; SUB="pose state mission_command" ;;
-    sim) PUB="pose vehicle_status velocity_command"; SUB="velocity_command mission_command" ;;
-    mocap-bridge) PUB="pose"; SUB="" ;;
+    agent | leader) PUB="state velocity_command"; SUB="pose airframe_pose state mission_command" ;;
+    sim) PUB="pose airframe_pose vehicle_status velocity_command"; SUB="velocity_command mission_command" ;;
+    mocap-bridge) PUB="pose airframe_pose"; SUB="" ;;
     tello-bridge) PUB="vehicle_status"; SUB="pose velocity_command mission_command" ;;
     operator) PUB="mission_command metrics"
       SUB="pose state velocity_command mission_command metrics vehicle_status" ;;

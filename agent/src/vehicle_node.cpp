@@ -112,14 +112,15 @@ std::expected<void, dds::DdsError> VehicleNode::connect(const dds::ParticipantOp
     return std::unexpected(r.error());
   }
   if (spatial_) {
-    // The airframes of the block: the decimated copies in the cells (no deadline requested: a
-    // vehicle's own agent watches its pose; a copy's writer offers one of its own).
-    dds::ReaderCallbacks<msg::MocapPose> airframe_cb;
+    // The airframes of the block: the decimated copies in the cells, on "airframe_pose" (a topic of
+    // their own: dds::AirframePose says why). No deadline requested: a vehicle's own agent watches
+    // its pose; a copy's writer offers one of its own.
+    dds::ReaderCallbacks<dds::AirframePose> airframe_cb;
     airframe_cb.on_sample = [this](const msg::MocapPose& p, const auto& info) { on_pose(p, info, false); };
     airframe_cb.on_matched = [this](const auto& s) {
       if (s.current_count_change < 0) on_writer_unmatched(false, s.last_publication_handle);
     };
-    if (auto r = participant_->make_reader<msg::MocapPose>(airframe_cb, {}, neighbour_subscriber_); !r)
+    if (auto r = participant_->make_reader<dds::AirframePose>(airframe_cb, {}, neighbour_subscriber_); !r)
       return std::unexpected(r.error());
   }
   dds::ReaderCallbacks<msg::MissionCommand> mission_cb;

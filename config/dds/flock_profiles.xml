@@ -216,6 +216,36 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+    <!-- MocapPose on airframe_pose: the 10 Hz copies in the cells (spatial partitions), sim or
+         mocap_bridge -> the agents and the leader of the 3 x 3 blocks around. The same QoS as pose;
+         a topic of its own because Fast DDS compares the deadlines of every writer and reader of a
+         topic, whatever their partitions (common/include/flock/common/dds/topics.hpp). -->
+    <data_writer profile_name="airframe_pose_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="airframe_pose_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- one instance per vehicle id (1..254, 0 = all for missions): Fast DDS keeps 10 by default,
+             and an 11th vehicle's samples were dropped -->
+        <resourceLimitsQos><max_samples>256</max_samples><max_instances>256</max_instances><max_samples_per_instance>1</max_samples_per_instance><allocated_samples>16</allocated_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
     <!-- UavState: agents, leader -> agents, monitor. Liveliness MANUAL_BY_TOPIC with a short lease:
          every state sample (one per control period) asserts it, so no separate liveliness traffic
          flows while a vehicle writes; it expires when the control loop stops writing, not only when

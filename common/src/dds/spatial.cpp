@@ -76,7 +76,7 @@ bool VehiclePoseWriters::write(msg::MocapPose& pose) {
     if (!placed) return ok;  // no cell to put the copy in yet
     const auto first = core::next_cell(std::nullopt, x_m, y_m, cells_);
     if (!first) return ok;
-    auto w = CellWriter<msg::MocapPose>::create(participant_, cells_, airframe_options_, {}, *first);
+    auto w = CellWriter<AirframePose>::create(participant_, cells_, airframe_options_, {}, *first);
     if (!w) return last_error_ = w.error().message, false;
     v.airframe.emplace(std::move(*w));
   }
@@ -92,7 +92,8 @@ bool VehiclePoseWriters::write(msg::MocapPose& pose) {
     else if (*moved) ++changes_;
   }
   v.airframe_stamp_ns = stamp_ns;
-  return v.airframe->write(pose) && ok;
+  AirframePose copy(pose);
+  return v.airframe->write(copy) && ok;
 }
 
 }  // namespace flock::dds

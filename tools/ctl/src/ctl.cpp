@@ -256,15 +256,15 @@ int inject(Ctx& c, const std::string& topic, const std::string& kind, std::uint3
   const double value = kind == "nan" ? nan : kind == "range" ? 1e6 : 0.5;
   const std::uint32_t sample_id = kind == "bad-id" ? 9999u : id;
   auto wait_match = [&](const auto& w) { wait_for_readers(w, 0, 3.0); };
-  // Poses and states also go to every cell ("<swarm>.c.*"), and poses to every vehicle's pose
-  // partition ("<swarm>.p.*"): the agents read others' from the cells around them and their own
-  // from its partition (spatial partitions, docs/swarm.md), wherever they are.
+  // States also go to every cell ("<swarm>.c.*"), poses to every vehicle's pose partition
+  // ("<swarm>.p.*"): the agents read others' states from the cells around them and every pose on
+  // "pose" from their own pose partition (spatial partitions, docs/swarm.md), wherever they are.
+  // (The cells carry no "pose": the airframe copies there are on "airframe_pose".)
   dds::PartitionedPublisher* everywhere = nullptr;
   if (!c.common.ros2_names && (topic == "pose" || topic == "state")) {
     const dds::Naming naming = c.participant->options().naming();
-    std::vector<std::string> extra{dds::every_cell_partition(naming)};
-    if (topic == "pose") extra.push_back(dds::every_pose_partition(naming));
-    auto pub = c.participant->make_publisher(extra);
+    auto pub = c.participant->make_publisher(
+        {topic == "pose" ? dds::every_pose_partition(naming) : dds::every_cell_partition(naming)});
     if (!pub) return c.log->error("{}", pub.error().message), 1;
     everywhere = *pub;
   }

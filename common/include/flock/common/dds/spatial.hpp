@@ -1,6 +1,7 @@
 #pragma once
-// Spatial DDS partitions (docs/swarm.md "Spatial partitions"): every vehicle's `state` and `pose`
-// are also published in the partition of the vehicle's cell, "<swarm>.c.<ix>.<iy>" (the cell
+// Spatial DDS partitions (docs/swarm.md "Spatial partitions"): every vehicle's `state`, and a 10 Hz
+// copy of its pose on `airframe_pose`, are also published in the partition of the vehicle's cell,
+// "<swarm>.c.<ix>.<iy>" (its full-rate `pose` in its pose partition "<swarm>.p.<id>"; the cell
 // arithmetic, with its hysteresis, is core/spatial_cells.hpp), and the vehicles read only the 3 × 3
 // block of cells around their own plus "<swarm>.leader", where the leader's state also goes. Every
 // writer keeps publishing in the swarm's partition too, so the tools that read the swarm (flock-ctl,
@@ -105,12 +106,14 @@ class CellWriter {
 inline constexpr double kAirframePosePeriodS = 0.1;
 
 /// The poses of many vehicles (flock-sim, flock-mocap-bridge). With spatial partitions, two writers
-/// per vehicle, made at its first pose: every pose through one in the participant's partitions (the
-/// swarm's: the tools and other vendors) and the vehicle's pose partition "<swarm>.p.<id>", which
-/// only that vehicle's agent reads; and one pose in kAirframePosePeriodS through a CellWriter in the
-/// cell of the vehicle's position alone, made at its first tracked, finite pose and moving with
-/// it, which the agents of the 3 × 3 blocks around read for the airframe. Without spatial
-/// partitions, one writer on the participant's publisher for all (as before cells). Not thread-safe.
+/// per vehicle, made at its first pose: every pose through one of "pose" in the participant's
+/// partitions (the swarm's: the tools and other vendors) and the vehicle's pose partition
+/// "<swarm>.p.<id>", which only that vehicle's agent reads; and one pose in kAirframePosePeriodS
+/// through a CellWriter of "airframe_pose" (AirframePose, topics.hpp: a topic of its own, so that its
+/// longer deadline never meets the readers of "pose") in the cell of the vehicle's position alone,
+/// made at its first tracked, finite pose and moving with it, which the agents of the 3 × 3 blocks
+/// around read for the airframe. Without spatial partitions, one writer of "pose" on the
+/// participant's publisher for all (as before cells). Not thread-safe.
 class VehiclePoseWriters {
  public:
   VehiclePoseWriters(Participant& participant, const core::CellParams& cells, EndpointOptions options);
@@ -126,9 +129,9 @@ class VehiclePoseWriters {
 
  private:
   struct Vehicle {
-    Writer<msg::MocapPose> own;                        ///< every pose: "<swarm>", "<swarm>.p.<id>"
-    std::optional<CellWriter<msg::MocapPose>> airframe;  ///< the decimated copy, in its cell alone
-    std::optional<std::int64_t> airframe_stamp_ns;       ///< the stamp of the latest copy
+    Writer<msg::MocapPose> own;                      ///< every pose: "<swarm>", "<swarm>.p.<id>"
+    std::optional<CellWriter<AirframePose>> airframe;  ///< the decimated copy, in its cell alone
+    std::optional<std::int64_t> airframe_stamp_ns;     ///< the stamp of the latest copy
   };
   Participant& participant_;
   core::CellParams cells_;

@@ -10,6 +10,7 @@
 
 #include <optional>
 #include <string>
+#include <type_traits>
 
 namespace flock::dds {
 
@@ -20,6 +21,25 @@ template <>
 struct TopicTraits<msg::MocapPose> {
   using PubSubType = msg::MocapPosePubSubType;
   static constexpr const char* kName = "pose";
+};
+/// The 10 Hz airframe copies of the poses (VehiclePoseWriters, spatial.hpp; docs/swarm.md "Spatial
+/// partitions"): the MocapPose type on a topic of their own, "airframe_pose", so that their writers
+/// never meet the readers of the full-rate poses. Fast DDS 2.9 (EDP::valid_matching) compares a
+/// writer's and a reader's QoS before their partitions and reports an incompatible QoS even when the
+/// partitions never overlap: on "pose", each copy's writer (deadline 0.3 s) was refused by every
+/// reader asking for the pose deadline (an agent's own pose: 3·Δt), and both sides logged an error.
+/// A type of its own only so that it has TopicTraits of its own: no member added, its PubSubType
+/// reads and writes it as the MocapPose it is (a standard-layout base at the same address).
+struct AirframePose : msg::MocapPose {
+  AirframePose() = default;
+  explicit AirframePose(const msg::MocapPose& pose) : msg::MocapPose(pose) {}
+};
+static_assert(sizeof(AirframePose) == sizeof(msg::MocapPose) && std::is_standard_layout_v<AirframePose>,
+              "AirframePose must be a MocapPose as the MocapPose PubSubType sees it");
+template <>
+struct TopicTraits<AirframePose> {
+  using PubSubType = msg::MocapPosePubSubType;
+  static constexpr const char* kName = "airframe_pose";
 };
 template <>
 struct TopicTraits<msg::UavState> {
