@@ -85,6 +85,22 @@ wait_mission_t() {
   wait_for "any(float(t) >= $1 for t in re.findall(r'^t= *([0-9.]+) s', out('swarm.out'), re.M))" "$2" "the mission reached t = $1 s (flock-swarm's progress line)"
 }
 
+# assert_no_error_lines PATH...: fails, printing them, if a file under PATH (a folder of logs, a
+# captured output) holds an error line: spdlog's "[error]" or "[critical]", or Fast DDS's
+# "[<CATEGORY> Error]" (its log consumer writes these to the process's stdout, which flock-swarm
+# puts in logs/NAME.log). A normal run logs none: an error line is only for a real error.
+assert_no_error_lines() {
+  local p hits
+  for p in "$@"; do [ -e "$p" ] || fail "assert_no_error_lines: no $p"; done
+  hits=$(grep -rIHnE '\[(error|critical)\]| Error\]' "$@" | cut -c1-400) || true
+  if [ -n "$hits" ]; then
+    echo "error lines in a normal run ($(wc -l <<< "$hits") in all, the first 40):" >&2
+    head -n 40 <<< "$hits" >&2
+    fail "a normal run logged error lines (under $*)"
+  fi
+  echo "ok:   no error line in $*"
+}
+
 _evaluate() {
   FLOCK_BIN="$BIN" python3 - "$WORK/run" "$SRC" "$1" "$2" "$3" "$4" <<'PY'
 import json, math, os, re, sys, time

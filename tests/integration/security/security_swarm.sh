@@ -58,3 +58,6 @@ PY
 else
   echo "skip: the wire capture needs root"
 fi
+# A normal secure run logs no error (after the lost-handshake check above, so that a swarm that
+# could not assemble is still reported as that).
+assert_no_error_lines "$WORK/run/logs" "$WORK/swarm.out"
