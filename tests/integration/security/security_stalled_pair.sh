@@ -10,10 +10,10 @@ DOM=$((151 + DOMAIN_SHIFT))
 "$BIN/flock-swarm" --secure --vehicles 7 --preset paper-tuned --duration 40 --out "$WORK/run" --domain "$DOM" \
   --swarm it-stall --dds-profile udp_only --no-plot --log-level info --start-timeout-s 30 --allow-missing 2 \
   --vehicle-arg "3=--dds-stall-handshake-with=flock-agent-5" > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
-check 're.search(r"starting without vehicle 3 \(agent-3\) does not hear vehicle\(s\) 5\b", out("swarm.out"))' \
-  "flock-swarm names agent 3, which does not hear agent 5"
-check 're.search(r"starting without vehicle 5 \(agent-5\) does not hear vehicle\(s\) 3\b", out("swarm.out"))' \
-  "flock-swarm names agent 5, which does not hear agent 3"
+check 're.search(r"starting without vehicle 3 \(agent-3\) is not connected to vehicle\(s\) 5 on DDS", out("swarm.out"))' \
+  "flock-swarm names agent 3, not connected to agent 5"
+check 're.search(r"starting without vehicle 5 \(agent-5\) is not connected to vehicle\(s\) 3 on DDS", out("swarm.out"))' \
+  "flock-swarm names agent 5, not connected to agent 3"
 check 'not re.search(r"starting without vehicle [124567] ", out("swarm.out").replace("vehicle 5 (agent-5)", ""))' \
   "no other vehicle is named"
 check 're.search(r"\[warning\] security: participant \S+ \(.flock-agent-5., /CN=agent-5/OU=agent 5/O=flock, at UDPv4:\S+\) is still not authenticated", log("agent-3"))' \

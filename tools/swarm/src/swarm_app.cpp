@@ -24,27 +24,29 @@ namespace flock::swarm {
 namespace {
 
 std::string vehicle_name(int id) { return id == 1 ? "leader" : "agent-" + std::to_string(id); }
-/// The vehicles whose status file (written about once a second) does not yet show every other
-/// vehicle's state, each with the ids it does not see; a missing or unreadable file counts as none seen.
-std::vector<std::pair<int, std::vector<int>>> not_seeing_all(const std::string& status_dir, int vehicles) {
+/// The participant name the vehicle's process announces (vehicle_main.cpp).
+std::string participant_name(int id) { return id == 1 ? "flock-leader" : "flock-agent-" + std::to_string(id); }
+
+/// The vehicles whose status file (written about once a second) does not yet list every other
+/// vehicle's participant as a DDS peer it can talk to (authorised; without security, discovered),
+/// each with those ids. Spatial partitions do not matter here: every participant discovers every
+/// other. A missing or unreadable file counts as no peer.
+std::vector<std::pair<int, std::vector<int>>> not_connected(const std::string& status_dir, int vehicles) {
   std::vector<std::pair<int, std::vector<int>>> out;
   for (int id = 1; id <= vehicles; ++id) {
-    std::set<int> seen;
+    std::set<std::string> peers;
     std::ifstream in(status_dir + vehicle_name(id) + ".json");
     const common::Json doc = common::Json::parse(in, nullptr, false);
-    if (!doc.is_discarded() && doc.contains("others_alive_ids") && doc["others_alive_ids"].is_array())
-      for (const auto& v : doc["others_alive_ids"])
-        if (v.is_number_integer()) seen.insert(v.get<int>());
+    if (!doc.is_discarded() && doc.contains("dds_peers") && doc["dds_peers"].is_array())
+      for (const auto& p : doc["dds_peers"])
+        if (p.value("state", "") == "authorised" || p.value("state", "") == "discovered") peers.insert(p.value("name", ""));
     std::vector<int> unseen;
     for (int other = 1; other <= vehicles; ++other)
-      if (other != id && !seen.contains(other)) unseen.push_back(other);
+      if (other != id && !peers.contains(participant_name(other))) unseen.push_back(other);
     if (!unseen.empty()) out.emplace_back(id, std::move(unseen));
   }
   return out;
 }
-
-/// The participant name the vehicle's process announces (vehicle_main.cpp).
-std::string participant_name(int id) { return id == 1 ? "flock-leader" : "flock-agent-" + std::to_string(id); }
 
 std::vector<std::string> common_args(const dds::CommonOptions& c) {
   std::vector<std::string> a{"--domain", std::to_string(c.domain_id), "--swarm", c.swarm, "--dds-profile",
@@ -292,11 +294,11 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
   // Wait for every vehicle, then START. A process that dies meanwhile fails the run at once.
   const double wait0 = app::mono_now_s();
   bool start_timed_out = false;
-  // Assembled: the monitor hears every vehicle and, when the vehicles are ours, each of them hears
-  // every other one (a secure pair that has not authenticated yet does not).
+  // Assembled: the monitor hears every vehicle and, when the vehicles are ours, each of them is
+  // connected to every other one on DDS (a secure pair that has not authenticated yet is not).
   auto assembled = [&] {
     return (*monitor)->vehicles_alive(app::mono_now_s()) >= o.vehicles &&
-           (o.attach || not_seeing_all(status_dir, o.vehicles).empty());
+           (o.attach || not_connected(status_dir, o.vehicles).empty());
   };
   while (!stop.stopped() && !assembled()) {
     if (sup.reap() > 0) {
@@ -310,7 +312,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       return 1;
     }
     if (app::mono_now_s() - wait0 > o.start_timeout_s) {
-      // Not assembled: the vehicles the monitor does not hear, and those that do not hear every
+      // Not assembled: the vehicles the monitor does not hear, and those not connected to every
       // vehicle the monitor hears (a secure pair not authenticated, a lost link).
       const double now_s = app::mono_now_s();
       std::vector<std::string> problems;
@@ -322,11 +324,11 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
         problems.push_back(fmt::format("vehicle {} ({}): {}", id, vehicle_name(id), why));
       }
       if (!o.attach) {
-        for (auto [id, unseen] : not_seeing_all(status_dir, o.vehicles)) {
+        for (auto [id, unseen] : not_connected(status_dir, o.vehicles)) {
           std::erase_if(unseen, [&](int other) { return missing.contains(other); });
           if (missing.contains(id) || unseen.empty()) continue;
-          problems.push_back(fmt::format("vehicle {} ({}) does not hear vehicle(s) {}: a secure pair not "
-                                         "authenticated, or a lost link (its status file lists its DDS peers)",
+          problems.push_back(fmt::format("vehicle {} ({}) is not connected to vehicle(s) {} on DDS: not "
+                                         "discovered, or not authenticated (its status file lists its DDS peers)",
                                          id, vehicle_name(id), fmt::join(unseen, ", ")));
         }
       }

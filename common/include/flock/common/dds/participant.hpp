@@ -192,7 +192,7 @@ class PartitionedPublisher {
  private:
   friend class Participant;
   PartitionedPublisher(fdds::Publisher* p, std::vector<std::string> base, std::shared_mutex* guard)
-      : publisher_(p), base_(std::move(base)), guard_(guard) {}
+      : publisher_(p), guard_(guard), base_(std::move(base)) {}
   fdds::Publisher* publisher_;  ///< under guard_
   std::shared_mutex* guard_;
   std::vector<std::string> base_;
