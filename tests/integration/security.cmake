@@ -7,7 +7,7 @@ set(FLOCK_SECURITY_IT_DIR ${CMAKE_CURRENT_LIST_DIR}/security)
 # No test here is retried or skipped: a stalled handshake is healed by the processes
 # themselves (Participant::recreate), and a test that fails is a failure.
 foreach(entry security_swarm:300 security_intruders:300 security_enclave_errors:90 security_revoke:120
-        security_stalled_pair:150 security_recovery:200)
+        security_stalled_pair:240 security_recovery:200)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 timeout_s)

@@ -48,8 +48,8 @@ timeout 20 "$BIN/flock-swarm" --vehicles $N --preset paper-tuned --duration 5 --
 grep -q "run folder '$OUT' holds an earlier run" "$WORK/second.out" || fail "no clear refusal: $(cat "$WORK/second.out")"
 [ "$before" = "$(md5sum "$OUT/summary.json" "$OUT/timeseries.csv")" ] || fail "the refused run changed the folder"
 echo "ok:   a second run into the same --out is refused (exit 2) and leaves it as it was"
-# --force replaces it (an attached monitor of nobody: no process, 1 s).
-timeout 30 "$BIN/flock-swarm" --attach --vehicles 2 --start-timeout-s 1 --duration 1 --out "$OUT" --domain $D \
+# --force replaces it (an attached monitor of nobody, which --allow-missing 2 lets start: no process, 1 s).
+timeout 30 "$BIN/flock-swarm" --attach --vehicles 2 --start-timeout-s 1 --allow-missing 2 --duration 1 --out "$OUT" --domain $D \
   --swarm it-interrupted-nobody --no-plot --force > "$WORK/forced.out" 2>&1 || fail "--force run failed: $(cat "$WORK/forced.out")"
 check 's["interrupted"] is False and s["vehicles"] == 0' "--force replaced the earlier run's summary"
 check 'len(rows()) == 0' "--force replaced the earlier run's time series"

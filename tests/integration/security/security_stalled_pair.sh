@@ -8,7 +8,7 @@
 source "$(dirname "$0")/../dds/lib.sh"
 DOM=$((151 + DOMAIN_SHIFT))
 "$BIN/flock-swarm" --secure --vehicles 7 --preset paper-tuned --duration 40 --out "$WORK/run" --domain "$DOM" \
-  --swarm it-stall --dds-profile udp_only --no-plot --log-level info --start-timeout-s 30 --allow-missing 2 \
+  --swarm it-stall --dds-profile udp_only --no-plot --log-level info --allow-missing 2 \
   --vehicle-arg "3=--dds-stall-handshake-with=flock-agent-5" > "$WORK/swarm.out" 2>&1 || fail "flock-swarm exited $?"
 check 're.search(r"starting without vehicle 3 \(agent-3\) is not connected to vehicle\(s\) 5 on DDS", out("swarm.out"))' \
   "flock-swarm names agent 3, not connected to agent 5"

@@ -42,6 +42,5 @@ PY
 else
   echo "skip: the wire capture needs root"
 fi
-# A normal secure run logs no error (after the lost-handshake check above, so that a swarm that
-# could not assemble is still reported as that).
+# A normal secure run logs no error (a healed handshake stall logs warnings only).
 assert_no_error_lines "$WORK/run/logs" "$WORK/swarm.out"

@@ -334,7 +334,7 @@ int run_swarm(const SwarmOptions& o, app::StopSignal& stop) {
       }
       const int n = static_cast<int>(problems.size());
       if (n == 0) break;  // assembled just now
-      if (n > o.allow_missing || static_cast<int>(missing.size()) == o.vehicles) {
+      if (n > o.allow_missing) {
         for (const auto& p : problems) log->error("not assembled: {}", p);
         log->error("{} of {} vehicles not assembled after {:.0f} s (--allow-missing {}): not starting; see {}/logs",
                    n, o.vehicles, o.start_timeout_s, o.allow_missing, o.out_dir);
