@@ -78,16 +78,8 @@ wait_flocking() {
   wait_for "all(st(n)['mode'] == 'FLOCKING' for n in ($names))" "$timeout_s" "every vehicle flocks: ${*:1:$#-1}"
 }
 
-# wait_assembled NAME... TIMEOUT_S: waits until the status file of every vehicle NAME (leader,
-# agent-N) lists every other NAME's participant (flock-leader, flock-agent-N) as an authorised DDS
-# peer, and no peer pending (a secure handshake that stalled is healed by a participant re-created;
-# docs/security.md). Started by hand, a secure swarm must be assembled before a test's mission.
-wait_assembled() {
-  local timeout_s="${*: -1}" names
-  names=$(printf "'%s'," "${@:1:$#-1}")
-  wait_for "all(all(any(p['name'] == ('flock-leader' if m == 'leader' else 'flock-' + m) and p['state'] == 'authorised' for p in st(n)['dds_peers']) for m in ($names) if m != n) and st(n)['dds_peers_pending'] == 0 for n in ($names))" \
-    "$timeout_s" "every vehicle authenticated with every other, no DDS peer pending: ${*:1:$#-1}"
-}
+# wait_assembled (../common/assembly.sh), shared with the lab tests.
+source "$SRC/tests/integration/common/assembly.sh"
 
 # wait_mission_t T_S TIMEOUT_S: waits for flock-swarm's progress line t=T_S s in WORK/swarm.out:
 # T_S s of mission since START, the moment a test's fault or command is designed to meet (a

@@ -160,6 +160,9 @@ wait_for() {
   done
 }
 
+# wait_assembled NAME... TIMEOUT_S (../common/assembly.sh), shared with the DDS tests.
+source "$SRC/tests/integration/common/assembly.sh"
+
 # wait_rewritten [NAME...]: waits until every status/NAME.json (default: the sim's, the leader's
 # and every agent's) has been rewritten after this call (the processes rewrite theirs twice a
 # second), so a check reads a state from after the event.
