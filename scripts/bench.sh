@@ -7,7 +7,8 @@
 # Writes into tests/bench/results/ (docs/performance.md and docs/security.md quote them):
 # controller.json and controller_portable_*.json (Google Benchmark JSON), runner_scale.json,
 # system_bench.json, system_bench_cells_off.json, system_bench_cells_2m.json,
-# system_bench_udp.json, system_bench_secure.json and system_bench_shm.json. About 40 min on 2 cores.
+# system_bench_udp.json, system_bench_secure.json, system_bench_shm.json and secure_soak.json. About
+# 55 min on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -45,3 +46,6 @@ bench=(/usr/bin/python3 tests/bench/system_bench.py build/bin)
 "${bench[@]}" --sizes 7 20 --secure --out "$OUT/system_bench_secure.json"
 # The shm profile (shared memory only: each local sample sent once, not over SHM and UDP both).
 "${bench[@]}" --sizes 7 20 --shm --out "$OUT/system_bench_shm.json"
+# Secure starts and restarts under load (docs/security.md, "Soak"): 20 secure 7-vehicle starts with
+# every process at once and two busy loops, then 10 simultaneous restarts of two agents in flight.
+/usr/bin/python3 tests/bench/secure_soak.py build/bin --out "$OUT/secure_soak.json"

@@ -18,7 +18,7 @@ aborts a peer that sees a participant leave) shows as an unexpected exit in supe
 
 usage: secure_soak.py BIN_DIR [--starts 20] [--restarts 10] [--out tests/bench/results/secure_soak.json]
 """
-import argparse, glob, json, os, re, statistics, subprocess, sys, tempfile, time
+import argparse, glob, json, os, re, shutil, statistics, subprocess, sys, tempfile, time
 
 RESTART_EVERY_S = 30.0
 FIRST_RESTART_S = 10.0
@@ -144,6 +144,7 @@ def main():
     ap.add_argument("--starts", type=int, default=20)
     ap.add_argument("--restarts", type=int, default=10)
     ap.add_argument("--busy-loops", type=int, default=2)
+    ap.add_argument("--keep", action="store_true", help="keep the run folders (printed), else they are removed")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "results",
                                                   "secure_soak.json"))
     a = ap.parse_args()
@@ -190,12 +191,15 @@ def main():
             **{k: v for k, v in rs.items() if k != "restarts"},
             "each": rs["restarts"],
         },
-        "work_dir": work,
     }
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(result, f, indent=2)
         f.write("\n")
+    if a.keep:
+        print(f"run folders kept in {work}")
+    else:
+        shutil.rmtree(work, ignore_errors=True)
     print(f"starts: {result['starts']['assembled']}/{result['starts']['runs']} assembled; "
           + ("" if rs is None else f"restarts: {result['restarts']['rejoined']}/{result['restarts']['runs']} rejoined; ")
           + f"written to {a.out}")
