@@ -16,8 +16,8 @@ const char* to_string(PeerState s) {
   return "?";
 }
 
-std::array<std::uint8_t, 8> PeerHealth::process_of(const GuidPrefix& p) {
-  std::array<std::uint8_t, 8> out{};
+std::array<std::uint8_t, 6> PeerHealth::process_of(const GuidPrefix& p) {
+  std::array<std::uint8_t, 6> out{};
   std::copy_n(p.begin(), out.size(), out.begin());
   return out;
 }

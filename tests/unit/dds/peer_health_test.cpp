@@ -11,7 +11,8 @@ GuidPrefix prefix(std::uint8_t process, std::uint8_t participant) {
   GuidPrefix p{};
   p[0] = 0x01;
   p[1] = 0x0f;
-  p[4] = process;  // the pid bytes
+  p[4] = process;      // the pid bytes (with security: the identity's)
+  p[6] = participant;  // with security the rest is a hash, new for each participant
   p[8] = participant;
   return p;
 }

@@ -471,11 +471,12 @@ class Participant {
   bool health_stop_ = false;
 };
 
-/// Whether two writers (publication handles: their GUIDs) are of one process: the first 8 bytes of
-/// the GUID prefix (vendor, host, pid, random; peer_health.hpp). A process that re-created its
-/// participant writes the same vehicle's samples through a new writer of the same process.
+/// Whether two writers (publication handles: their GUIDs) are of one process, or with security of
+/// one identity: the first 6 bytes of the GUID prefix (plain: vendor, host, pid; with security the
+/// DDS-Security spec derives them from the certificate's subject; peer_health.hpp). A process
+/// that re-created its participant writes the same vehicle's samples through such a new writer.
 inline bool same_process(const fdds::InstanceHandle_t& a, const fdds::InstanceHandle_t& b) {
-  for (int i = 0; i < 8; ++i)
+  for (int i = 0; i < 6; ++i)
     if (a.value[i] != b.value[i]) return false;
   return true;
 }

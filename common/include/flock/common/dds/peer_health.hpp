@@ -12,8 +12,8 @@
 //   pair can be stalled on one side alone);
 // - recoveries are spaced by a backoff that doubles from stall_after_s up to max_backoff_s and
 //   goes back to its start once every peer is authorised;
-// - one remote process (its GUID prefix less the participant id) causes at most
-//   max_recoveries_per_process of ours: a peer that never authenticates cannot keep a vehicle
+// - one remote process (bytes 0..5 of its GUID prefix: its process, or with security its
+//   identity) causes at most max_recoveries_per_process of ours: a peer that never authenticates cannot keep a vehicle
 //   re-creating forever.
 
 #include <array>
@@ -25,8 +25,9 @@
 
 namespace flock::dds {
 
-/// A participant's GUID prefix: bytes 0..7 name the process (vendor, host, pid, random), 8..11 the
-/// participant within it.
+/// A participant's GUID prefix. Bytes 0..5 name the process (vendor, host, pid), or with security
+/// its identity: the DDS-Security spec derives them from the certificate's subject, and hashes the
+/// rest, so a re-created secure participant keeps bytes 0..5 alone.
 using GuidPrefix = std::array<std::uint8_t, 12>;
 
 enum class PeerState { kDiscovered, kPending, kAuthorised, kRefused };
@@ -94,13 +95,13 @@ class PeerHealth {
     double since_s = 0.0;
     bool reported = false;
   };
-  static std::array<std::uint8_t, 8> process_of(const GuidPrefix& p);
+  static std::array<std::uint8_t, 6> process_of(const GuidPrefix& p);
 
   PeerHealthOptions options_;
   GuidPrefix self_{};
   int self_rank_ = static_cast<int>(RecoveryRank::kVehicle);
   std::map<GuidPrefix, Entry> peers_;
-  std::map<std::array<std::uint8_t, 8>, int> recoveries_caused_;
+  std::map<std::array<std::uint8_t, 6>, int> recoveries_caused_;
   int recoveries_ = 0;
   int backoff_step_ = 0;
   double next_recovery_s_ = 0.0;
