@@ -29,6 +29,12 @@ expect sim-drop-id-range "'300' must be in 1..254" flock-sim "${D[@]}" --drop-po
 expect swarm-fault-time "'5s' is not a finite number" flock-swarm "${D[@]}" --fault 5s:kill:2 --out "$tmp/run"
 expect swarm-fault-id "'2junk' is not an integer" flock-swarm "${D[@]}" --fault 5:kill:2junk --out "$tmp/run"
 expect swarm-duration-inf "'inf' is not a finite number" flock-swarm "${D[@]}" --duration inf --out "$tmp/run"
+expect swarm-vehicle-arg-id "--vehicle-arg '9=--log-level=debug': no vehicle 9" flock-swarm "${D[@]}" \
+  --vehicle-arg 9=--log-level=debug --out "$tmp/run"
+expect swarm-vehicle-arg-form "--vehicle-arg 'junk': expected N=FLAG" flock-swarm "${D[@]}" --vehicle-arg junk --out "$tmp/run"
+expect agent-handshake-stall "'0' must be in" flock-agent "${D[@]}" --id 2 --handshake-stall-s 0
+expect agent-stall-once-alone "--dds-stall-handshake-once needs --dds-stall-handshake-with NAME" flock-agent "${D[@]}" \
+  --id 2 --dds-stall-handshake-once
 expect tello-drone-id "vehicle id '255' must be in 1..254" flock-tello-bridge "${D[@]}" --drone 255=127.0.0.1
 expect tello-rc-resend "'-1' must be in" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --rc-resend-s -1
 expect tello-rc-resend-nan "'nan' is not a finite number" flock-tello-bridge "${D[@]}" --drone 2=127.0.0.1 --rc-resend-s nan
