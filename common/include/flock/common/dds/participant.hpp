@@ -141,6 +141,17 @@ class Writer {
     }
     return slot_->writer->write(&sample);
   }
+  /// For a caller on a thread of its own (never a listener's): a write refused because the
+  /// participant is being re-created (about 20 ms) is tried again until timeout_s has passed. For
+  /// a sample that must not be lost, such as a mission command.
+  bool write_waiting(Msg& sample, double timeout_s = 2.0) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!write(sample)) {
+      if (slot_ == nullptr || std::chrono::steady_clock::now() >= end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
   /// The current DataWriter's handle (a recovery gives the writer a new one).
   fdds::InstanceHandle_t handle() const {
     std::lock_guard lock(slot_->handle_mutex);
