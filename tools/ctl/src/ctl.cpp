@@ -138,7 +138,7 @@ int send_mission(Ctx& c, failsafe::Mission kind, const MissionArgs& a, const cor
   m.jog_duration_s(jog_s);
   const std::int64_t sent_ns = app::wall_now_ns();
   m.stamp_ns(sent_ns + offset_ns);
-  if (!w->write_waiting(m)) return c.log->error("the mission could not be written (the DDS participant was being re-created)"), 1;
+  if (!w->write_waiting(m)) return c.log->error("the mission could not be written within 2 s"), 1;
   const bool acked = w->wait_for_acknowledgments(3.0);
   const std::string name = std::string(failsafe::to_string(kind));
   std::printf("%s sent to %s at wall %.6f s; %d reader(s) matched, %s\n", name.c_str(),

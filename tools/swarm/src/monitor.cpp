@@ -96,7 +96,7 @@ bool Monitor::send_mission(failsafe::Mission mission, std::uint32_t target_id) {
   m.seq(++mission_seq_);
   log_->info("mission {} to {}", failsafe::to_string(mission), target_id == 0 ? std::string("all") : std::to_string(target_id));
   if (mission_writer_.write_waiting(m)) return true;
-  log_->error("mission {} could not be written (the DDS participant was being re-created for 2 s)",
+  log_->error("mission {} could not be written within 2 s",
               failsafe::to_string(mission));
   return false;
 }
